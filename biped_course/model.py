@@ -1,0 +1,232 @@
+"""derive(): the symbolic model of the biped, cached in memory and on disk.
+
+This is the thesis's ModelGenerator2 (chapter 3.2): one call derives the swing
+model (2.27)-(2.49) and the extended impact model (2.51)-(2.95); ``numeric(params)``
+turns it into compiled functions; ``generate(folder)`` writes them as standalone
+modules, and ``latex()`` exports the matrices.
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import time
+from pathlib import Path
+
+import sympy as sp
+
+from . import codegen
+from .impact import extended_model
+from .kinematics import check_dof
+from .lagrange import check_convention, kinetic_energy_direct, swing_model
+
+PARTS = ("dynamics", "kinematics", "impact")
+_MEMORY = {}
+
+
+def model_key(dof, coords, convention):
+    return f"dof{dof}_{coords}_{convention}"
+
+
+class SymbolicModel:
+    """The symbolic model.  Attributes use the thesis's names:
+
+    q, dq          joint coordinates and velocities (sympy column matrices)
+    params         dict name -> Symbol (l_i, m_i, J_i, c_i, g)
+    D, C, G, B     the swing model (2.27); h = C dq + G
+    Ek, Ep         kinetic and potential energy (2.3)-(2.6)
+    p              endpoints p_0..p_n (2.22)-(2.24) as 2x1 matrices; pg the link CoMs
+    qI, dqI        extended coordinates [q; x; y] (2.51)
+    Di, Ci, Gi, Bi the extended model (2.76)-(2.95); J_end the swing-foot Jacobian (2.61)
+    Q, Pi          the relabelling q+ = Q q + Pi (2.71)-(2.74)
+    """
+
+    def __init__(self, dof, coords, convention):
+        self.dof, self.coords, self.convention = dof, coords, convention
+        t0 = time.perf_counter()
+        sw = swing_model(dof, coords, convention)
+        ex = extended_model(sw)
+        self.chain = sw["chain"]
+        self.q, self.dq, self.params = sw["q"], sw["dq"], sw["params"]
+        self.D, self.C, self.G, self.B = sw["D"], sw["C"], sw["G"], sw["B"]
+        self.Ep = sw["Ep"]
+        self.structure = sw["structure"]
+        self._h_fast, self._D_fast = sw["h_fast"], sw["D_fast"]
+        self.Ek = kinetic_energy_direct(self.chain, sw["pg"], sw["link_symbols"],
+                                        convention, self.q, self.dq)
+        self.p, self.pg = sw["p"], sw["pg"]
+        for k in ("qI", "dqI", "Di", "Ci", "Gi", "Bi", "J_end", "p_end", "Q", "Pi"):
+            setattr(self, k, ex[k])
+        self.derive_seconds = time.perf_counter() - t0
+
+    # -- convenience -------------------------------------------------------
+    @property
+    def key(self):
+        return model_key(self.dof, self.coords, self.convention)
+
+    @property
+    def h(self):
+        """h(q, qd) = C qd + G, the right-hand side terms of (2.50)."""
+        return self.C * self.dq + self.G
+
+    @property
+    def n_inputs(self):
+        return self.B.shape[1]
+
+    @property
+    def param_names(self):
+        return list(self.params)
+
+    @property
+    def link_names(self):
+        return [lk.name for lk in self.chain.links]
+
+    @property
+    def point_names(self):
+        return list(self.chain.point_names)
+
+    @property
+    def cog(self):
+        """Centre of gravity (3.3): sum m_i p_gi / sum m_i."""
+        ms = [self._link_mass(lk) for lk in self.chain.links]
+        return sum((m * pg for m, pg in zip(ms, self.pg)), sp.zeros(2, 1)) / sum(ms)
+
+    def _link_mass(self, lk):
+        i = 1 if (self.convention == "thesis" and lk.role != "torso") else lk.index
+        return self.params[f"m{i}"]
+
+    def subs_params(self, expr, values):
+        """Substitute numeric parameter values (a dict name -> number)."""
+        return expr.subs({self.params[k]: v for k, v in values.items() if k in self.params})
+
+    def __repr__(self):
+        return (f"<SymbolicModel dof={self.dof} coords={self.coords!r} "
+                f"convention={self.convention!r} params={self.param_names}>")
+
+    # -- code generation ---------------------------------------------------
+    def _meta(self):
+        return dict(dof=self.dof, coords=self.coords, convention=self.convention,
+                    param_names=tuple(self.param_names))
+
+    def part_sources(self, cse=True):
+        """Source code of the generated modules, one per part (3.2)."""
+        q, dq = list(self.q), list(self.dq)
+        P = list(self.params.values())
+        aq, adq, ap = ("q", q), ("dq", dq), ("p", P)
+        mo = codegen.matrix_output
+        fs = codegen.function_source
+        meta = self._meta()
+        n = self.dof
+        vel = [pg.jacobian(self.q) * self.dq for pg in self.pg]
+        omega = [sum((sp.diff(lk.psi, qi) * dqi for qi, dqi in zip(q, dq)), sp.S.Zero)
+                 for lk in self.chain.links]
+        pos = sp.Matrix([[pi[0], pi[1]] for pi in self.p])
+        com = sp.Matrix([[pg[0], pg[1]] for pg in self.pg])
+        cvel = sp.Matrix([[v[0], v[1]] for v in vel])
+        masses = [self._link_mass(lk) for lk in self.chain.links]
+        dyn = [
+            fs("D", [aq, ap], [mo(self._D_fast)],
+               "Mass matrix D(q) (2.30), (2.36)-(2.41), as A' M(psi) A + D0.", cse),
+            fs("C", [aq, adq, ap], [mo(self.C)], "Coriolis matrix C(q, dq) (2.33).", cse),
+            fs("G", [aq, ap], [mo(self.G)], "Gravity vector G(q) (2.31).", cse),
+            fs("h", [aq, adq, ap], [mo(self._h_fast)],
+               "h(q, dq) = C dq + G, in the form A' f of lagrange.planar_structure.", cse),
+            fs("B", [ap], [mo(self.B)], "Input matrix B (2.32).", cse),
+            fs("energy", [aq, adq, ap], [((), [self.Ek]), ((), [self.Ep])],
+               "(Ek, Ep) (2.3)-(2.6).", cse),
+            fs("masses", [ap], [((n,), masses)], "Link masses.", cse),
+        ]
+        kin = [
+            fs("positions", [aq, ap], [mo(pos)], "Endpoints p_0..p_n, one row each (2.22)-(2.24).", cse),
+            fs("com", [aq, ap], [mo(com)], "Link centres of mass, one row each.", cse),
+            fs("cog", [aq, ap], [mo(self.cog)], "Centre of gravity (3.3).", cse),
+            fs("com_velocity", [aq, adq, ap], [mo(cvel)], "Link CoM velocities.", cse),
+            fs("omega", [aq, adq], [((n,), omega)],
+               "Absolute angular velocity of each link, clockwise positive.", cse),
+        ]
+        imp = [
+            fs("Di", [aq, ap], [mo(self.Di)], "Extended mass matrix D_I (2.76)-(2.89).", cse),
+            fs("J_end", [aq, ap], [mo(self.J_end[:, :])],
+               "Swing-foot Jacobian d p_end / d q_I (2.61).", cse),
+        ]
+        kin_meta = (f"POINT_NAMES = {self.point_names!r}\nLINK_NAMES = {self.link_names!r}\n"
+                    f"HIP = {self.chain.hip}\nSWING_FOOT = {self.chain.swing_foot}\n")
+        Q = [[float(v) for v in row] for row in self.Q.tolist()]
+        Pi = [float(v) for v in self.Pi]
+        return {
+            "dynamics": codegen.module_source(
+                "Swing-phase dynamics D qdd + C qd + G = B u (2.27).", meta, dyn,
+                what="derive()") + f"\nN_INPUTS = {self.n_inputs}\n",
+            "kinematics": codegen.module_source(
+                "Forward kinematics (2.21)-(2.24) and centre of gravity (3.3).", meta, kin,
+                what="derive()") + "\n" + kin_meta,
+            "impact": codegen.module_source(
+                "Impact model (2.51)-(2.74).", meta, imp, {"Q": Q, "PI": Pi},
+                what="derive()"),
+        }
+
+    def generate(self, folder, cse=True, prefix=""):
+        """Write the model as standalone modules (``dynamics.py``, ``kinematics.py``,
+        ``impact.py``) and its matrices as ``model.tex``, like the thesis's m-files
+        (3.2).  Returns the list of written paths."""
+        folder = Path(folder)
+        written = []
+        for part, src in self.part_sources(cse=cse).items():
+            path = folder / f"{prefix}{part}.py"
+            codegen.write_atomic(path, src)
+            written.append(path)
+        path = folder / f"{prefix}model.tex"
+        codegen.write_atomic(path, self.latex_document())
+        written.append(path)
+        return written
+
+    # -- LaTeX ---------------------------------------------------------------
+    def latex(self):
+        """dict name -> LaTeX of D, C, G, B, Di, Ci, Gi, Bi, Q, Pi."""
+        names = ("D", "C", "G", "B", "Di", "Ci", "Gi", "Bi", "Q", "Pi")
+        return {k: sp.latex(getattr(self, k)) for k in names}
+
+    def latex_document(self):
+        body = [f"% biped_course model dof={self.dof} coords={self.coords} "
+                f"convention={self.convention}"]
+        for k, v in self.latex().items():
+            body.append(f"\\[ {k} = {v} \\]")
+        return "\n".join(body) + "\n"
+
+    # -- numeric -------------------------------------------------------------
+    def numeric(self, params=None):
+        """Compile with a parameter set (dict; missing c_i default to l_i/2; None
+        takes the preset of this dof and convention).  Parameters are arguments of the
+        generated code, so changing them never re-derives."""
+        from .numeric import NumericModel, ensure_generated
+        mods = ensure_generated(self.dof, self.coords, self.convention, self)
+        return NumericModel(mods, params)
+
+
+def derive(dof, convention="physical", coords="shape"):
+    """Derive the symbolic model (cached per dof, coords and convention in memory and
+    on disk).  Raises ``ValueError`` for an unsupported dof, coords or convention."""
+    check_convention(convention)
+    dof = check_dof(dof, coords)
+    key = model_key(dof, coords, convention)
+    if key in _MEMORY:
+        return _MEMORY[key]
+    path = codegen.cache_dir(key) / "symbolic.pkl"
+    model = None
+    if path.exists():
+        try:
+            with open(path, "rb") as fh:
+                model = pickle.load(fh)
+        except Exception:       # a stale or broken cache entry: derive again
+            model = None
+    if model is None:
+        model = SymbolicModel(dof, coords, convention)
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            with open(tmp, "wb") as fh:
+                pickle.dump(model, fh)
+            tmp.replace(path)
+        except OSError:
+            pass                # a read-only cache still works in memory
+    _MEMORY[key] = model
+    return model

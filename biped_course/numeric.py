@@ -1,0 +1,246 @@
+"""Compiled numeric models: fast callables over the generated modules.
+
+Nothing here imports sympy: a model whose code is in the disk cache loads in a
+fraction of a second (``numeric_model``), and changing a parameter only rebinds the
+parameter vector passed to the generated functions.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import codegen
+from .checks import check_convention, check_dof
+from .impact import solve_impact
+from .presets import default_params
+
+PARTS = ("dynamics", "kinematics", "impact")
+
+
+def _key(dof, coords, convention):
+    return f"dof{dof}_{coords}_{convention}"
+
+
+def ensure_generated(dof, coords, convention, symbolic=None):
+    """Load the generated modules of a model from the disk cache, writing them first
+    (from ``symbolic``, or a fresh ``derive``) when they are missing."""
+    folder = codegen.cache_dir(_key(dof, coords, convention))
+    paths = {p: folder / f"{p}.py" for p in PARTS}
+    if not all(f.exists() for f in paths.values()):
+        if symbolic is None:
+            from .model import derive
+            symbolic = derive(dof, convention=convention, coords=coords)
+        for part, src in symbolic.part_sources().items():
+            codegen.write_atomic(paths[part], src)
+    return {p: codegen.load_module(f, f"biped_course_gen.{folder.parent.name}."
+                                      f"{folder.name}.{p}") for p, f in paths.items()}
+
+
+def validate_params(names, dof, convention, params=None):
+    """Check a parameter set and return it complete, as floats in ``names`` order.
+
+    Raises ``ValueError`` naming the culprit: an unknown or missing name, a length,
+    mass or inertia that is not positive, a centre of mass outside its link."""
+    given = default_params(dof, convention) if params is None else dict(params)
+    names = list(names)
+    thesis_alias = {}
+    if convention == "thesis":
+        torso = dof if dof % 2 else None
+        for i in range(2, dof + 1):
+            if i != torso:
+                for s in "lmJ":
+                    thesis_alias[f"{s}{i}"] = f"{s}1"
+    for k in list(given):
+        if k in names:
+            continue
+        if k in thesis_alias:
+            ref = thesis_alias[k]
+            if ref in given and not math.isclose(float(given[k]), float(given[ref])):
+                raise ValueError(
+                    f"parameter {k}={given[k]} differs from {ref}={given[ref]}: the thesis "
+                    f"convention writes every leg segment with {ref} (2.36)-(2.48); "
+                    "use convention='physical' for unequal links")
+            del given[k]
+            continue
+        raise ValueError(f"unknown parameter {k!r} for the dof-{dof} {convention} model "
+                         f"(its parameters: {', '.join(names)})")
+    for nm in names:
+        if nm.startswith("c") and nm not in given:
+            i = nm[1:]
+            if f"l{i}" in given:
+                given[nm] = float(given[f"l{i}"]) / 2
+    missing = [nm for nm in names if nm not in given]
+    if missing:
+        raise ValueError(f"missing parameter(s) {', '.join(missing)} for the dof-{dof} "
+                         f"{convention} model")
+    vals = {}
+    for nm in names:
+        try:
+            v = float(given[nm])
+        except (TypeError, ValueError):
+            raise ValueError(f"parameter {nm}={given[nm]!r} is not a number") from None
+        if not math.isfinite(v):
+            raise ValueError(f"parameter {nm}={v} is not finite")
+        kind = nm[0]
+        if kind in "lmJ" and v <= 0:
+            what = {"l": "length", "m": "mass", "J": "moment of inertia"}[kind]
+            raise ValueError(f"parameter {nm}={v}: a {what} must be positive")
+        if nm == "g" and v < 0:
+            raise ValueError(f"parameter g={v}: gravity must not be negative")
+        vals[nm] = v
+    for nm in names:
+        if nm.startswith("c"):
+            i = nm[1:]
+            c, l = vals[nm], vals[f"l{i}"]
+            if not 0 <= c <= l:
+                raise ValueError(f"parameter {nm}={c}: the centre of mass of link {i} "
+                                 f"lies outside the link (0 <= c{i} <= l{i}={l})")
+    return vals
+
+
+def as_state(x, n, name):
+    """A float vector of length n, or a ``ValueError`` that names ``name``."""
+    a = np.asarray(x, dtype=float)
+    if a.shape != (n,):
+        raise ValueError(f"{name} has shape {a.shape}, expected ({n},): one entry per "
+                         f"coordinate of the dof-{n} model")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} contains NaN or inf: {a}")
+    return a
+
+
+class NumericModel:
+    """A compiled model with one parameter set.
+
+    Callables (q, dq: length-n vectors): ``D(q)``, ``C(q, dq)``, ``G(q)``,
+    ``h(q, dq) = C dq + G``, ``B`` (array), ``accel(q, dq, u)`` = qdd of (2.50) by one
+    linear solve, ``positions(q)``, ``com(q)``, ``cog(q)`` (3.3), ``energy(q, dq)``,
+    ``impact(q, dq)`` -> (q+, dq+, F) of (2.66)-(2.72).  The raw generated modules
+    are ``dyn``, ``kin`` and ``imp``; their functions take the parameter tuple ``p``."""
+
+    def __init__(self, modules, params=None):
+        self.dyn, self.kin, self.imp = (modules[p] for p in PARTS)
+        d = self.dyn
+        self.dof, self.coords, self.convention = d.DOF, d.COORDS, d.CONVENTION
+        self.param_names = list(d.PARAM_NAMES)
+        self.params = validate_params(self.param_names, self.dof, self.convention, params)
+        self.p = tuple(self.params[k] for k in self.param_names)
+        self.B = d.B(self.p)
+        self.n_inputs = d.N_INPUTS
+        self.Q = self.imp.Q
+        self.Pi = self.imp.PI
+        self.point_names = list(self.kin.POINT_NAMES)
+        self.link_names = list(self.kin.LINK_NAMES)
+        self.hip = self.kin.HIP
+        self.swing_foot_index = self.kin.SWING_FOOT
+        self.masses = d.masses(self.p)
+        self.total_mass = float(self.masses.sum())
+
+    def with_params(self, **changes):
+        """A copy with some parameters changed (no re-derivation)."""
+        new = dict(self.params)
+        new.update(changes)
+        return NumericModel({"dynamics": self.dyn, "kinematics": self.kin,
+                             "impact": self.imp}, new)
+
+    def __repr__(self):
+        return (f"<NumericModel dof={self.dof} coords={self.coords!r} "
+                f"convention={self.convention!r}>")
+
+    # validated entry points ------------------------------------------------
+    def _q(self, q):
+        return as_state(q, self.dof, "q")
+
+    def _dq(self, dq):
+        return as_state(dq, self.dof, "dq")
+
+    def D(self, q):
+        return self.dyn.D(self._q(q).tolist(), self.p)
+
+    def C(self, q, dq):
+        return self.dyn.C(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
+
+    def G(self, q):
+        return self.dyn.G(self._q(q).tolist(), self.p)
+
+    def h(self, q, dq):
+        return self.dyn.h(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
+
+    def accel(self, q, dq, u=None):
+        """qdd = D^-1 (B u - h) (2.50), by a linear solve."""
+        q, dq = self._q(q).tolist(), self._dq(dq).tolist()
+        rhs = -self.dyn.h(q, dq, self.p)
+        if u is not None:
+            rhs = rhs + self.B @ as_state(u, self.n_inputs, "u")
+        return np.linalg.solve(self.dyn.D(q, self.p), rhs)
+
+    def energy(self, q, dq):
+        """Total energy Ek + Ep."""
+        Ek, Ep = self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
+        return Ek + Ep
+
+    def energies(self, q, dq):
+        """(Ek, Ep)."""
+        return self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
+
+    def positions(self, q):
+        """Endpoints p_0..p_n as an (n+1, 2) array (stance foot at the origin)."""
+        return self.kin.positions(self._q(q).tolist(), self.p)
+
+    def com(self, q):
+        """Link centres of mass as an (n, 2) array."""
+        return self.kin.com(self._q(q).tolist(), self.p)
+
+    def cog(self, q):
+        """Centre of gravity of the whole robot (3.3)."""
+        return self.kin.cog(self._q(q).tolist(), self.p)
+
+    def swing_foot(self, q):
+        return self.positions(q)[self.swing_foot_index]
+
+    def Di(self, q):
+        return self.imp.Di(self._q(q).tolist(), self.p)
+
+    def J_end(self, q):
+        return self.imp.J_end(self._q(q).tolist(), self.p)
+
+    def relabel(self, q, dq=None):
+        """q+ = Q q + Pi, dq+ = Q dq (2.71)-(2.72)."""
+        qn = self.Q @ self._q(q) + self.Pi
+        return qn if dq is None else (qn, self.Q @ self._dq(dq))
+
+    def impact(self, q, dq):
+        """Impact map (2.66)-(2.72): returns ``ImpactResult(q+, dq+, F)``; use
+        ``.friction_ratio`` (|F_x/F_y|) to compare with the friction coefficient (2.64)."""
+        q, dq = self._q(q), self._dq(dq)
+        ql = q.tolist()
+        return solve_impact(self.imp.Di(ql, self.p), self.imp.J_end(ql, self.p), dq,
+                            self.Q, self.Pi, q)
+
+    def angular_momentum(self, q, dq, about=(0.0, 0.0), base_velocity=(0.0, 0.0)):
+        """Angular momentum of the robot about a fixed point (counter-clockwise
+        positive), with the stance foot at the origin moving at ``base_velocity``
+        (for the extended coordinates of the impact model)."""
+        q, dq = self._q(q).tolist(), self._dq(dq).tolist()
+        r = self.kin.com(q, self.p) - np.asarray(about, float)
+        v = self.kin.com_velocity(q, dq, self.p) + np.asarray(base_velocity, float)
+        w = -self.kin.omega(q, dq)              # omega is clockwise positive
+        return float(np.sum(self.masses * (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0]))
+                     + np.sum(self._inertias() * w))
+
+    def _inertias(self):
+        out = []
+        for name in self.link_names:
+            i = self.link_names.index(name) + 1
+            key = f"J{i}" if f"J{i}" in self.params else "J1"
+            out.append(self.params[key])
+        return np.array(out)
+
+
+def numeric_model(dof, params=None, coords="shape", convention="physical"):
+    """The compiled model of a dof, straight from the disk cache when it is there
+    (no sympy, no derivation); otherwise derived once and cached."""
+    check_convention(convention)
+    dof = check_dof(dof, coords)
+    return NumericModel(ensure_generated(dof, coords, convention), params)

@@ -1,0 +1,101 @@
+"""Parameter sets and initial states, as plain data a student can copy and edit.
+
+Every preset is a dict with ``params`` (link parameters in the thesis's link order,
+see :mod:`biped_course.kinematics`), the ``convention`` and ``coords`` it belongs to,
+an initial state where one is published, and its ``source``.
+"""
+from __future__ import annotations
+
+import copy
+import math
+
+PI = math.pi
+
+#: The thesis's constants (2.132): dof 3, l2 = l1, m2 = m1, J2 = J3 = J1.  The thesis
+#: gives no g; 9.81 m/s^2 is assumed.  Initial state of section 3.5 (shape coordinates).
+THESIS_DOF3 = {
+    "dof": 3, "convention": "thesis", "coords": "shape",
+    "params": {"l1": 1.0, "m1": 0.1, "J1": 0.3, "l3": 1.0, "m3": 0.3, "J3": 0.3,
+               "g": 9.81},
+    "q0": [0.93 * PI, 0.84 * PI, 0.16 * PI],
+    "dq0": [0.27, -0.03, 0.00],
+    "source": "thesis (2.132) and section 3.5 (q0 = [0.93, 0.84, 0.16] pi, "
+              "dq0 = [0.27, -0.03, 0.00] rad/s); g assumed 9.81",
+}
+
+#: The same constants read as a rigid-body model (physical convention): every link's
+#: centre of mass at its middle (c_i = l_i / 2), J_i about it.
+PHYSICAL_DOF3 = {
+    "dof": 3, "convention": "physical", "coords": "shape",
+    "params": {"l1": 1.0, "m1": 0.1, "J1": 0.3, "c1": 0.5,
+               "l2": 1.0, "m2": 0.1, "J2": 0.3, "c2": 0.5,
+               "l3": 1.0, "m3": 0.3, "J3": 0.3, "c3": 0.5, "g": 9.81},
+    "q0": [0.93 * PI, 0.84 * PI, 0.16 * PI],
+    "dq0": [0.27, -0.03, 0.00],
+    "source": "thesis constants (2.132), centres of mass at mid-link",
+}
+
+#: RABBIT (Chevallereau et al. 2003, "RABBIT: a testbed for advanced control theory",
+#: IEEE Control Systems Magazine 23(5)), the values used by Westervelt, Grizzle and
+#: Koditschek 2003 ("Hybrid zero dynamics of planar biped walkers", IEEE TAC 48(1)):
+#: tibia 0.4 m, 3.2 kg, 0.20 kg m^2, CoM 0.24 m from the knee; femur 0.4 m, 6.8 kg,
+#: 0.47 kg m^2, CoM 0.11 m from the hip; torso 0.625 m, 12 kg, 1.33 kg m^2, CoM 0.24 m
+#: from the hip; total 32 kg.  Link order: stance shin, stance thigh, swing thigh,
+#: swing shin, torso.
+RABBIT = {
+    "dof": 5, "convention": "physical", "coords": "shape",
+    "params": {"l1": 0.4, "m1": 3.2, "J1": 0.20, "c1": 0.24,
+               "l2": 0.4, "m2": 6.8, "J2": 0.47, "c2": 0.11,
+               "l3": 0.4, "m3": 6.8, "J3": 0.47, "c3": 0.11,
+               "l4": 0.4, "m4": 3.2, "J4": 0.20, "c4": 0.24,
+               "l5": 0.625, "m5": 12.0, "J5": 1.33, "c5": 0.24, "g": 9.81},
+    "source": "Chevallereau et al. 2003 (IEEE CSM 23(5)); Westervelt, Grizzle and "
+              "Koditschek 2003 (IEEE TAC 48(1))",
+}
+
+#: dof 5 in the thesis's convention: the thesis prints no dof-5 constants, so these
+#: are ours: legs of two 0.5 m segments with the dof-3 masses and inertias.
+THESIS_DOF5 = {
+    "dof": 5, "convention": "thesis", "coords": "shape",
+    "params": {"l1": 0.5, "m1": 0.1, "J1": 0.3, "l5": 1.0, "m5": 0.3, "J5": 0.3,
+               "g": 9.81},
+    "source": "biped_course's choice (the thesis gives no dof-5 constants)",
+}
+
+PRESETS = {"thesis3": THESIS_DOF3, "physical3": PHYSICAL_DOF3, "rabbit": RABBIT,
+           "thesis5": THESIS_DOF5}
+
+_DEFAULTS = {(3, "thesis"): "thesis3", (3, "physical"): "physical3",
+             (5, "physical"): "rabbit", (5, "thesis"): "thesis5"}
+
+
+def preset(name):
+    """A deep copy of the named preset (edit it freely)."""
+    try:
+        return copy.deepcopy(PRESETS[name])
+    except KeyError:
+        raise ValueError(f"unknown preset {name!r}: choose from {sorted(PRESETS)}") from None
+
+
+def default_params(dof, convention="physical"):
+    """The default parameter set of a model.
+
+    dof 3 and 5 use the presets above.  Any other dof gets a generic walker: legs of
+    total length 1 m split into equal segments of 5/k kg each (k segments a leg),
+    uniform rods (J = m l^2 / 12, CoM mid-link), and for odd dof a 0.5 m, 10 kg torso."""
+    name = _DEFAULTS.get((dof, convention))
+    if name is not None:
+        return dict(PRESETS[name]["params"])
+    torso = dof % 2 == 1
+    k = (dof - 1) // 2 if torso else dof // 2
+    out = {}
+    seg = (1.0 / k, 5.0 / k)
+    for i in range(1, dof + 1):
+        l, m = (0.5, 10.0) if (torso and i == dof) else seg
+        if convention == "thesis" and i not in (1, dof if torso else 1):
+            continue
+        out.update({f"l{i}": l, f"m{i}": m, f"J{i}": m * l * l / 12})
+        if convention == "physical":
+            out[f"c{i}"] = l / 2
+    out["g"] = 9.81
+    return out
