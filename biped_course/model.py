@@ -164,13 +164,42 @@ class SymbolicModel:
                 what="derive()"),
         }
 
-    def generate(self, folder, cse=True, prefix=""):
+    def outputs_source(self, outputs, cse=True):
+        """Source of a standalone ``outputs.py`` (the thesis's y and lin modules):
+        y(q), H(q) = dy/dq, curvature(q, dq) = (dH/dt) dq, and lie(q, dq, D, h, B)
+        giving (y, dy, L_g L_f h, L_f^2 h) from D, h and B evaluated by dynamics.py."""
+        q, dq = list(self.q), list(self.dq)
+        y = outputs.symbolic(self.q)
+        H = y.jacobian(self.q)
+        curv = (H * self.dq).jacobian(self.q) * self.dq
+        mo, fs = codegen.matrix_output, codegen.function_source
+        fns = [fs("y", [("q", q)], [mo(y)], "Outputs y = H0 q - h_d(theta) (2.113), (2.116).", cse),
+               fs("H", [("q", q)], [mo(H)], "dy/dq.", cse),
+               fs("curvature", [("q", q), ("dq", dq)], [mo(curv)], "(dH/dt) dq.", cse)]
+        lie = ('def lie(q, dq, D, h, B):\n'
+               '    """(y, dy, L_g L_f h, L_f^2 h) (2.100)-(2.105), by one linear solve."""\n'
+               '    X = np.linalg.solve(D, np.column_stack([B, h]))\n'
+               '    Hq = H(q)\n'
+               '    return (y(q), Hq @ np.asarray(dq, float), Hq @ X[:, :-1],\n'
+               '            curvature(q, dq) - Hq @ X[:, -1])\n')
+        return codegen.module_source("Outputs and their Lie derivatives (2.98)-(2.107).",
+                                     self._meta(), fns + [lie], what="derive()") + \
+            f"\nOUTPUT_NAMES = {list(outputs.names)!r}\n"
+
+    def generate(self, folder, cse=True, prefix="", outputs="thesis"):
         """Write the model as standalone modules (``dynamics.py``, ``kinematics.py``,
-        ``impact.py``) and its matrices as ``model.tex``, like the thesis's m-files
-        (3.2).  Returns the list of written paths."""
+        ``impact.py``, and ``outputs.py`` for the thesis's outputs of dof 3 and 5 or a
+        given :class:`VirtualConstraints`) and its matrices as ``model.tex``, like the
+        thesis's m-files (3.2).  Returns the list of written paths."""
         folder = Path(folder)
         written = []
-        for part, src in self.part_sources(cse=cse).items():
+        sources = self.part_sources(cse=cse)
+        if outputs == "thesis" and self.dof in (3, 5) and self.coords == "shape":
+            from .outputs import thesis_outputs
+            outputs = thesis_outputs(self.dof)
+        if outputs is not None and not isinstance(outputs, str):
+            sources["outputs"] = self.outputs_source(outputs, cse=cse)
+        for part, src in sources.items():
             path = folder / f"{prefix}{part}.py"
             codegen.write_atomic(path, src)
             written.append(path)

@@ -49,6 +49,9 @@ RABBIT = {
                "l3": 0.4, "m3": 6.8, "J3": 0.47, "c3": 0.11,
                "l4": 0.4, "m4": 3.2, "J4": 0.20, "c4": 0.24,
                "l5": 0.625, "m5": 12.0, "J5": 1.33, "c5": 0.24, "g": 9.81},
+    # mid-stance: stance leg straight and vertical, swing knee bent, torso leaning 0.1 rad
+    "q0": [0.0, PI - 0.1, PI - 0.1, 0.3, 0.1],
+    "dq0": [0.0, 0.0, 0.0, 0.0, 0.0],
     "source": "Chevallereau et al. 2003 (IEEE CSM 23(5)); Westervelt, Grizzle and "
               "Koditschek 2003 (IEEE TAC 48(1))",
 }
@@ -59,6 +62,8 @@ THESIS_DOF5 = {
     "dof": 5, "convention": "thesis", "coords": "shape",
     "params": {"l1": 0.5, "m1": 0.1, "J1": 0.3, "l5": 1.0, "m5": 0.3, "J5": 0.3,
                "g": 9.81},
+    "q0": [0.0, PI - 0.1, PI - 0.1, 0.3, 0.1],
+    "dq0": [0.0, 0.0, 0.0, 0.0, 0.0],
     "source": "biped_course's choice (the thesis gives no dof-5 constants)",
 }
 
@@ -67,6 +72,11 @@ PRESETS = {"thesis3": THESIS_DOF3, "physical3": PHYSICAL_DOF3, "rabbit": RABBIT,
 
 _DEFAULTS = {(3, "thesis"): "thesis3", (3, "physical"): "physical3",
              (5, "physical"): "rabbit", (5, "thesis"): "thesis5"}
+
+
+def default_preset(dof, convention="physical"):
+    """The name of the default preset of a dof and convention (None if there is none)."""
+    return _DEFAULTS.get((dof, convention))
 
 
 def preset(name):

@@ -354,7 +354,8 @@ def test_fresh_process_loads_from_disk_without_sympy(tmp_path):
 def test_generated_modules_are_standalone(tmp_path, rng):
     sym = bc.derive(5)
     files = sym.generate(tmp_path)
-    assert {f.name for f in files} == {"dynamics.py", "kinematics.py", "impact.py", "model.tex"}
+    assert {f.name for f in files} == {"dynamics.py", "kinematics.py", "impact.py",
+                                       "outputs.py", "model.tex"}
     num = sym.numeric()
     q, dq = rng.normal(size=5), rng.normal(size=5)
     code = ("import sys, json, importlib.util\n"
@@ -370,6 +371,15 @@ def test_generated_modules_are_standalone(tmp_path, rng):
                          capture_output=True, text=True, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     np.testing.assert_allclose(json.loads(out.stdout), num.h(q, dq), rtol=1e-14)
+    # the outputs module gives the controller's Lie derivatives
+    from biped_course.codegen import load_module
+    from biped_course.control import Controller
+    from biped_course.outputs import thesis_outputs
+    outm = load_module(tmp_path / "outputs.py", "gen_outputs_test")
+    lie = outm.lie(q, dq, num.D(q), num.h(q, dq), num.B)
+    ref = Controller(num, thesis_outputs(5), np.zeros((4, 8))).lie(q, dq)
+    for a, b in zip(lie, ref):
+        np.testing.assert_allclose(a, b, atol=1e-12)
     tex = (tmp_path / "model.tex").read_text()
     assert "\\cos" in tex and "D =" in tex
 

@@ -1,0 +1,148 @@
+"""The closed loop of fig. 3.1: IO linearization (2.107), LQR (2.123), saturation.
+
+Every evaluation is numeric: D^-1 B and D^-1 h come from one linear solve with D,
+never from a symbolic inverse.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+class SingularDecouplingError(ValueError):
+    """The decoupling matrix L_g L_f h is singular: IO linearization fails (2.107)."""
+
+    def __init__(self, q, dq, cond, t=None):
+        self.q, self.dq, self.cond, self.t = np.asarray(q), np.asarray(dq), cond, t
+        when = "" if t is None else f" at t = {t:.4f} s"
+        super().__init__(
+            f"the decoupling matrix L_g L_f h is singular{when} (condition number "
+            f"{cond:.3g}) at q = {np.round(self.q, 4).tolist()}: the outputs cannot be "
+            "linearized there (2.107)")
+
+
+class Controller:
+    """u = (L_g L_f h)^-1 (v - L_f^2 h), v = -K z (2.107), (2.123), then saturation.
+
+    ``model``: a :class:`NumericModel`; ``outputs``: a
+    :class:`~biped_course.outputs.VirtualConstraints`; ``K``: the LQR gain over
+    z = [y1, y1', y2, y2', ...] (2.121); ``u_max``: torque limit (scalar or per input;
+    None for no saturation); ``cond_max``: the condition number of the decoupling
+    matrix above which it counts as singular."""
+
+    def __init__(self, model, outputs, K, u_max=None, cond_max=1e8):
+        self.model, self.outputs = model, outputs
+        self.K = np.atleast_2d(np.asarray(K, float))
+        m = outputs.m
+        if m != model.n_inputs:
+            raise ValueError(f"{m} outputs for {model.n_inputs} inputs: IO linearization "
+                             "needs as many outputs as inputs")
+        if outputs.n != model.dof:
+            raise ValueError(f"outputs are written for dof {outputs.n}, the model has "
+                             f"dof {model.dof}")
+        if self.K.shape != (m, 2 * m):
+            raise ValueError(f"K has shape {self.K.shape}, expected {(m, 2 * m)}")
+        if u_max is not None:
+            u_max = np.broadcast_to(np.asarray(u_max, float), (m,)).copy()
+            if np.any(u_max <= 0):
+                raise ValueError(f"u_max = {u_max.tolist()}: torque limits must be positive")
+        self.u_max = u_max
+        self.cond_max = cond_max
+        self._B = model.B
+        self._dyn, self._p = model.dyn, model.p
+
+    def lie(self, q, dq):
+        """(y, dy, L_g L_f h, L_f^2 h) at a state, numerically (2.100)-(2.105)."""
+        ql, dql = list(q), list(dq)
+        D = self._dyn.D(ql, self._p)
+        h = self._dyn.h(ql, dql, self._p)
+        X = np.linalg.solve(D, np.column_stack([self._B, h]))     # [D^-1 B, D^-1 h]
+        y, dy, H, curv = self.outputs.evaluate(q, dq)
+        A = H @ X[:, :-1]
+        Lf2 = curv - H @ X[:, -1]
+        return y, dy, A, Lf2
+
+    def decoupling_cond(self, q, dq=None):
+        dq = np.zeros(len(q)) if dq is None else dq
+        return float(np.linalg.cond(self.lie(q, dq)[2]))
+
+    @staticmethod
+    def z(y, dy):
+        """z = [y1, y1', y2, y2', ...] (2.121)."""
+        return np.column_stack([y, dy]).ravel()
+
+    def torques(self, q, dq, t=None, v=None):
+        """(M, u, y, dy): the controller's torques M, the saturated input torques u and
+        the outputs.  ``v`` overrides the LQR law (e.g. a step for the linearity check).
+        Raises :class:`SingularDecouplingError` where L_g L_f h is singular."""
+        y, dy, A, Lf2 = self.lie(q, dq)
+        if v is None:
+            v = -self.K @ self.z(y, dy)
+        cond = np.linalg.cond(A)
+        if not np.isfinite(cond) or cond > self.cond_max:
+            raise SingularDecouplingError(q, dq, cond, t)
+        M = np.linalg.solve(A, v - Lf2)
+        u = M if self.u_max is None else np.clip(M, -self.u_max, self.u_max)
+        return M, u, y, dy
+
+    def closed_loop(self, v=None):
+        """f(t, x) of the controlled swing phase, x = [q; dq]."""
+        n = self.model.dof
+        dyn, p, B = self._dyn, self._p, self._B
+
+        def f(t, x):
+            q, dq = x[:n], x[n:]
+            _, u, _, _ = self.torques(q, dq, t, None if v is None else v(t))
+            ql, dql = list(q), list(dq)
+            ddq = np.linalg.solve(dyn.D(ql, p), B @ u - dyn.h(ql, dql, p))
+            return np.concatenate([dq, ddq])
+        return f
+
+
+def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=1e-10,
+                    atol=1e-10):
+    """Section 2.7: drive the IO-linearized robot and its linear replacement with the
+    same step v from y = 0, y' = 0 (2.117)-(2.118) and compare the outputs (fig. 2.6).
+
+    ``q_free``: a pose whose uncontrolled coordinates are used; the controlled ones
+    are set so that y = 0, and dq = 0.  ``plant``: the model that is simulated
+    (default: the one linearized); a different plant shows what a model mismatch
+    does (the "gain constants" of fig. 2.7).  Returns a dict with t, y (robot), y_lin
+    (replacement), max_error and the gain y_lin / y at the end."""
+    from scipy.integrate import solve_ivp
+    m = outputs.m
+    v = np.ones(m) if v is None else np.asarray(v, float)
+    q0 = pose_on_outputs(outputs, q_free)
+    n = model.dof
+    ctrl = Controller(model, outputs, np.zeros((m, 2 * m)))
+    plant = plant or model
+    pdyn, pp, pB = plant.dyn, plant.p, plant.B
+
+    def f(t, x):
+        q, dq = x[:n], x[n:]
+        _, u, _, _ = ctrl.torques(q, dq, t, v)
+        ddq = np.linalg.solve(pdyn.D(list(q), pp), pB @ u - pdyn.h(list(q), list(dq), pp))
+        return np.concatenate([dq, ddq])
+    t = np.linspace(0, t_end, 101)
+    sol = solve_ivp(f, (0, t_end), np.concatenate([q0, np.zeros(n)]), t_eval=t,
+                    method="DOP853", rtol=rtol, atol=atol)
+    if not sol.success:
+        raise RuntimeError(f"linearity check integration failed: {sol.message}")
+    y = np.array([outputs.y(x[:n]) for x in sol.y.T])
+    y_lin = np.outer(t ** 2 / 2, v)          # the double integrators from z = 0
+    err = float(np.abs(y - y_lin).max())
+    with np.errstate(divide="ignore", invalid="ignore"):
+        gain = y_lin[-1] / y[-1]
+    return {"t": t, "y": y, "y_lin": y_lin, "max_error": err, "gain": gain, "q0": q0}
+
+
+def pose_on_outputs(outputs, q_free, iters=50):
+    """A pose with y(q) = 0 that keeps the free coordinates of ``q_free`` (Newton on the
+    controlled combinations; exact in one step for the thesis's outputs)."""
+    q = np.array(q_free, float)
+    for _ in range(iters):
+        y = outputs.y(q)
+        if np.abs(y).max() < 1e-13:
+            break
+        H = outputs.H(q)
+        q = q - np.linalg.lstsq(H, y, rcond=None)[0]
+    return q

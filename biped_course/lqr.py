@@ -1,0 +1,112 @@
+"""LQR on the linear replacement, thesis chapter 2.8.
+
+The IO-linearized robot is m chains of integrators z' = Az z + Bz v (2.119); the state
+feedback v = -K z (2.123) minimizes
+
+    J = integral( z' Q z + v' R v + 2 z' N v ) dt          (2.128)
+
+(the thesis writes z' N v; its Riccati equation (2.129) is the one of the 2 z' N v
+form, which is what MATLAB's lqr and this module solve).  Weights follow Bryson's
+rule (2.131): Q = diag(1 / z_max^2), R = diag(1 / v_max^2).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_continuous_are
+
+#: (2.133): z = [y1, y1', y2, y2'] with y1 the torso and y2 the swing leg
+THESIS_ZMAX = [0.1, 1.0, 0.1, 1.0]
+THESIS_VMAX = [20.0, 20.0]
+#: (2.134), printed
+THESIS_K = np.array([[200.0, 20 * np.sqrt(2), 0.0, 0.0],
+                     [0.0, 0.0, 40.0, 4 * np.sqrt(30)]])
+#: (2.137), printed
+THESIS_POLES = np.array([-59.9666, -59.1359, -10.1461, -2.0011])
+
+
+def weights(z_max, v_max):
+    """Q = diag(1/z_max^2), R = diag(1/v_max^2)  (2.131).  Raises ``ValueError`` for a
+    bound that is not positive."""
+    z_max, v_max = np.asarray(z_max, float), np.asarray(v_max, float)
+    for name, v in (("z_max", z_max), ("v_max", v_max)):
+        if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
+            raise ValueError(f"{name} = {v.tolist()}: every bound must be a positive number")
+    return np.diag(1 / z_max ** 2), np.diag(1 / v_max ** 2)
+
+
+@dataclass
+class LQRResult:
+    K: np.ndarray          # gain (2.130)
+    P: np.ndarray          # Riccati solution (2.129)
+    poles: np.ndarray      # eig(Az - Bz K) (2.135)-(2.136)
+    Q: np.ndarray
+    R: np.ndarray
+    N: np.ndarray
+
+    def riccati_residual(self, A, B):
+        """max |A'P + PA - (PB + N) R^-1 (B'P + N') + Q|  (2.129)."""
+        P, Q, R, N = self.P, self.Q, self.R, self.N
+        res = A.T @ P + P @ A - (P @ B + N) @ np.linalg.solve(R, B.T @ P + N.T) + Q
+        return float(np.abs(res).max())
+
+
+def lqr(A, B, Q, R, N=None):
+    """Solve (2.129) with scipy and return the gain K = R^-1 (B'P + N') (2.130) and the
+    closed-loop poles."""
+    A, B, Q, R = (np.asarray(M, float) for M in (A, B, Q, R))
+    n, m = B.shape
+    if A.shape != (n, n) or Q.shape != (n, n) or R.shape != (m, m):
+        raise ValueError(f"shapes do not fit: A {A.shape}, B {B.shape}, Q {Q.shape}, "
+                         f"R {R.shape}")
+    N = np.zeros((n, m)) if N is None else np.asarray(N, float)
+    if N.shape != (n, m):
+        raise ValueError(f"N has shape {N.shape}, expected {(n, m)}")
+    P = solve_continuous_are(A, B, Q, R, s=N)
+    K = np.linalg.solve(R, B.T @ P + N.T)
+    poles = np.linalg.eigvals(A - B @ K)
+    return LQRResult(K, P, np.sort_complex(poles), Q, R, N)
+
+
+def linear_replacement_numeric(r):
+    """(Az, Bz, Cz, Dz) of (2.115) as numpy arrays, for relative degrees r."""
+    from .lie import linear_replacement
+    return tuple(np.array(M, dtype=float) for M in linear_replacement(r))
+
+
+def design(r, z_max, v_max, N=None):
+    """LQR for the linear replacement of outputs with relative degrees r."""
+    Az, Bz, _, _ = linear_replacement_numeric(r)
+    if len(z_max) != Az.shape[0]:
+        raise ValueError(f"z_max has {len(z_max)} entries; the linear replacement has "
+                         f"{Az.shape[0]} states")
+    if len(v_max) != Bz.shape[1]:
+        raise ValueError(f"v_max has {len(v_max)} entries; there are {Bz.shape[1]} inputs")
+    Q, R = weights(z_max, v_max)
+    return lqr(Az, Bz, Q, R, N)
+
+
+def double_integrator_gain(q_pos, q_vel, r):
+    """Closed form LQR gain of y'' = v with cost q_pos y^2 + q_vel y'^2 + r v^2:
+    K = [sqrt(q_pos/r), sqrt(q_vel/r + 2 sqrt(q_pos/r))]."""
+    k1 = np.sqrt(q_pos / r)
+    return np.array([k1, np.sqrt(q_vel / r + 2 * k1)])
+
+
+def thesis_comparison():
+    """The thesis's LQR numbers against what its weights really give (errata 3, 4).
+
+    Returns a dict: K from the printed weights (both blocks [200, 20 sqrt 2]), K with
+    z3max = 0.5 (the printed second block [40, 4 sqrt 30]), the poles the printed K
+    really gives, and the printed poles."""
+    printed_weights = design([2, 2], THESIS_ZMAX, THESIS_VMAX)
+    z3 = design([2, 2], [0.1, 1.0, 0.5, 1.0], THESIS_VMAX)
+    Az, Bz, _, _ = linear_replacement_numeric([2, 2])
+    poles_printed_K = np.sort_complex(np.linalg.eigvals(Az - Bz @ THESIS_K))
+    return {"K_from_printed_weights": printed_weights.K,
+            "K_with_z3max_0.5": z3.K,
+            "K_printed": THESIS_K,
+            "poles_of_printed_K": poles_printed_K,
+            "poles_printed": THESIS_POLES,
+            "poles_from_printed_weights": printed_weights.poles}

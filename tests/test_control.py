@@ -1,0 +1,302 @@
+"""Lie derivatives, relative degree, linear replacement, LQR, the IO-linearizing loop."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import sympy as sp
+from scipy.integrate import solve_ivp
+
+import biped_course as bc
+from biped_course import lie, lqr
+from biped_course.control import Controller, SingularDecouplingError, linearity_check, pose_on_outputs
+from biped_course.design import design
+from biped_course.outputs import VirtualConstraints, bezier, bezier_outputs, thesis_outputs
+
+
+# ---------------------------------------------------------------------------
+# Lie derivatives on small systems, against hand derivations
+# ---------------------------------------------------------------------------
+def pendulum():
+    th, w, g, l, m = sp.symbols("theta omega g l m", positive=True)
+    x = sp.Matrix([th, w])
+    f = sp.Matrix([w, -g / l * sp.sin(th)])
+    gv = sp.Matrix([0, 1 / (m * l ** 2)])
+    return x, f, gv, (th, w, g, l, m)
+
+
+def test_pendulum_lie_derivatives():
+    x, f, g, (th, w, gg, l, m) = pendulum()
+    h = th
+    assert lie.lie_derivative(h, f, x) == sp.Matrix([w])
+    assert lie.LgLf(h, f, g, x, k=0) == sp.Matrix([[0]])
+    assert lie.LgLf(h, f, g, x, k=1) == sp.Matrix([[1 / (m * l ** 2)]])
+    assert sp.simplify(lie.lie_derivative_k(h, f, x, 2)[0] + gg / l * sp.sin(th)) == 0
+    # L_f^3 h = d/dxi(-g/l sin th) f = -g/l cos th * w
+    assert sp.simplify(lie.lie_derivative_k(h, f, x, 3)[0] + gg / l * sp.cos(th) * w) == 0
+    rd = lie.relative_degree(h, f, g, x)
+    assert rd.r == [2]
+    # the energy-like output w has relative degree 1
+    assert lie.relative_degree(w, f, g, x).r == [1]
+
+
+def cart_pole():
+    """Cart-pole (Tedrake, Underactuated Robotics, ch. 3), theta = 0 hanging down."""
+    xc, th, dx, dth = sp.symbols("x theta dx dtheta")
+    mc, mp, l, g = sp.symbols("m_c m_p l g", positive=True)
+    den = mc + mp * sp.sin(th) ** 2
+    f = sp.Matrix([dx, dth,
+                   mp * sp.sin(th) * (l * dth ** 2 + g * sp.cos(th)) / den,
+                   (-mp * l * dth ** 2 * sp.cos(th) * sp.sin(th) - (mc + mp) * g * sp.sin(th))
+                   / (l * den)])
+    gv = sp.Matrix([0, 0, 1 / den, -sp.cos(th) / (l * den)])
+    return sp.Matrix([xc, th, dx, dth]), f, gv, (xc, th, dx, dth, mc, mp, l, g, den)
+
+
+def test_cart_pole_lie_derivatives():
+    x, f, g, (xc, th, dx, dth, mc, mp, l, gg, den) = cart_pole()
+    h = sp.Matrix([xc, th])
+    assert lie.lie_derivative(h, f, x) == sp.Matrix([dx, dth])
+    rd = lie.relative_degree(h, f, g, x)
+    assert rd.r == [2, 2]
+    assert sp.simplify(rd.decoupling - sp.Matrix([[1 / den], [-sp.cos(th) / (l * den)]])) == sp.zeros(2, 1)
+    assert sp.simplify(rd.Lf_r - f[2:, :]) == sp.zeros(2, 1)
+    # the pole angle alone loses its input at theta = pi/2 (horizontal pole)
+    single = lie.relative_degree(th, f, g, x)
+    assert single.decoupling[0].subs(th, sp.pi / 2) == 0
+
+
+def test_relative_degrees_of_known_systems():
+    x1, x2, x3 = sp.symbols("x1:4")
+    x = sp.Matrix([x1, x2, x3])
+    f = sp.Matrix([x2, x3, 0])                         # a triple integrator
+    g = sp.Matrix([0, 0, 1])
+    assert lie.relative_degree(x1, f, g, x).r == [3]
+    assert lie.relative_degree(x2, f, g, x).r == [2]
+    assert lie.relative_degree(x3, f, g, x).r == [1]
+    assert lie.relative_degree(x1 + x3, f, g, x).r == [1]
+    # an output the input never reaches
+    with pytest.raises(ValueError, match="relative degree is undefined"):
+        lie.relative_degree(x1, sp.Matrix([0, 0, 0]), g, x)
+
+
+@pytest.mark.parametrize("r", [[2, 2], [1, 3], [2, 2, 2, 2], [3]])
+def test_linear_replacement_is_integrator_chains(r):
+    Az, Bz, Cz, Dz = lqr.linear_replacement_numeric(r)
+    n = sum(r)
+    # transfer function C (sI - A)^-1 B = diag(1/s^r_i): check at s = 2
+    s = 2.0
+    G = Cz @ np.linalg.solve(s * np.eye(n) - Az, Bz) + Dz
+    np.testing.assert_allclose(G, np.diag([s ** -ri for ri in r]), atol=1e-14)
+
+
+def test_thesis_replacement_printed():                                          # (2.115)
+    Az, Bz, Cz, Dz = lie.linear_replacement([2, 2])
+    assert Az == sp.Matrix([[0, 1, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1], [0, 0, 0, 0]])
+    assert Bz == sp.Matrix([[0, 0], [1, 0], [0, 0], [0, 1]])
+    assert Cz == sp.Matrix([[1, 0, 0, 0], [0, 0, 1, 0]])
+    assert Dz == sp.zeros(2, 2)
+
+
+def test_biped_relative_degree_and_decoupling_symbolic():
+    sym = bc.derive(3, convention="thesis")
+    xi, f, g, info = lie.biped_vector_fields(sym)
+    out = thesis_outputs(3)
+    rd = lie.relative_degree(out.symbolic(sym.q), f, g, xi)
+    assert rd.r == [2, 2]
+    b = info["b"]
+    # L_g L_f h = dh/dq D^-1 B: rows of D^-1 B for q3 and q2
+    assert rd.decoupling == sp.Matrix([b.row(2), b.row(1)])
+
+
+# ---------------------------------------------------------------------------
+# LQR
+# ---------------------------------------------------------------------------
+def test_printed_weights_give_200_20sqrt2_in_both_blocks():                     # errata 3
+    res = lqr.design([2, 2], lqr.THESIS_ZMAX, lqr.THESIS_VMAX)
+    block = [200, 20 * np.sqrt(2)]
+    np.testing.assert_allclose(res.K, [[*block, 0, 0], [0, 0, *block]], atol=1e-9)
+    assert not np.allclose(res.K, lqr.THESIS_K)
+
+
+def test_z3max_half_gives_printed_second_block():
+    res = lqr.design([2, 2], [0.1, 1.0, 0.5, 1.0], lqr.THESIS_VMAX)
+    np.testing.assert_allclose(res.K, lqr.THESIS_K, atol=1e-9)
+    np.testing.assert_allclose(res.K[1, 2:], [40, 4 * np.sqrt(30)], atol=1e-9)
+
+
+def test_poles_of_printed_K_differ_from_printed_poles():                       # errata 4
+    c = lqr.thesis_comparison()
+    np.testing.assert_allclose(np.sort(c["poles_of_printed_K"].real),
+                               [-19.8997, -14.1421, -14.1421, -2.0102], atol=2e-3)
+    assert not np.allclose(np.sort(c["poles_of_printed_K"].real), np.sort(lqr.THESIS_POLES),
+                           atol=1.0)
+
+
+@pytest.mark.parametrize("zmax,vmax", [(lqr.THESIS_ZMAX, lqr.THESIS_VMAX),
+                                       ([0.3, 2.0, 0.05, 0.7], [5.0, 50.0])])
+def test_lqr_riccati_closed_form_hurwitz(zmax, vmax):
+    res = lqr.design([2, 2], zmax, vmax)
+    Az, Bz, _, _ = lqr.linear_replacement_numeric([2, 2])
+    assert res.riccati_residual(Az, Bz) < 1e-9 * max(1.0, np.abs(res.P).max())
+    for i in range(2):
+        qp, qv = 1 / zmax[2 * i] ** 2, 1 / zmax[2 * i + 1] ** 2
+        np.testing.assert_allclose(res.K[i, 2 * i:2 * i + 2],
+                                   lqr.double_integrator_gain(qp, qv, 1 / vmax[i] ** 2),
+                                   rtol=1e-9)
+    assert np.all(res.poles.real < 0)
+
+
+def test_lqr_with_cross_term_matches_python_control():
+    control = pytest.importorskip("control")
+    Az, Bz, _, _ = lqr.linear_replacement_numeric([2, 2])
+    Q, R = lqr.weights([0.3, 2.0, 0.05, 0.7], [5.0, 50.0])
+    N = np.array([[0.01, 0.0], [0.0, 0.0], [0.0, 0.002], [0.0, 0.0]])
+    ours = lqr.lqr(Az, Bz, Q, R, N)
+    K, S, E = control.lqr(Az, Bz, Q, R, N)
+    np.testing.assert_allclose(ours.K, K, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(np.sort(ours.poles.real), np.sort(np.real(E)), rtol=1e-7)
+
+
+@pytest.mark.parametrize("bad", [[0.1, 0, 0.1, 1], [0.1, -1, 0.1, 1], [np.nan, 1, 0.1, 1]])
+def test_weights_reject_bad_bounds(bad):
+    with pytest.raises(ValueError, match="z_max"):
+        lqr.weights(bad, [20, 20])
+
+
+# ---------------------------------------------------------------------------
+# outputs and the closed loop
+# ---------------------------------------------------------------------------
+def test_bezier_derivatives_by_finite_differences():
+    alpha = np.array([[0.1, 0.5, -0.3, 0.2, 0.9], [1.0, 1.0, 1.0, 1.0, 1.0]])
+    for s in (0.0, 0.3, 0.77, 1.0):
+        b, d1, d2 = bezier(alpha, s)
+        e = 1e-5
+        bp, bm = bezier(alpha, s + e)[0], bezier(alpha, s - e)[0]
+        np.testing.assert_allclose(d1, (bp - bm) / (2 * e), atol=1e-8)
+        np.testing.assert_allclose(d2, (bp - 2 * b + bm) / e ** 2, atol=1e-4)
+        np.testing.assert_allclose(b[1], 1.0)
+    np.testing.assert_allclose(bezier(alpha, 0.0)[0], alpha[:, 0])
+    np.testing.assert_allclose(bezier(alpha, 1.0)[0], alpha[:, -1])
+
+
+def test_output_jacobian_and_curvature(rng):
+    out = bezier_outputs(5)
+    q, dq = np.array([0.05, 3.0, 3.1, 0.3, 0.1]), rng.normal(size=5)
+    y, dy, H, curv = out.evaluate(q, dq)
+    e = 1e-6
+    Hfd = np.column_stack([(out.y(q + e * ei) - out.y(q - e * ei)) / (2 * e) for ei in np.eye(5)])
+    np.testing.assert_allclose(H, Hfd, atol=1e-7)
+    # curvature = d/dt(H) dq along q(t) = q + t dq
+    dHdt = (out.H(q + e * dq) - out.H(q - e * dq)) / (2 * e)
+    np.testing.assert_allclose(curv, dHdt @ dq, atol=1e-6)
+
+
+@pytest.mark.parametrize("dof,conv,kind", [(3, "thesis", "thesis"), (3, "physical", "bezier"),
+                                           (5, "physical", "bezier"), (5, "thesis", "thesis")])
+def test_ydd_along_a_trajectory(dof, conv, kind):
+    """Along a simulated closed loop, L_f^2 h + L_g L_f h u equals y'' by numerical
+    differentiation of y(t)."""
+    d = design(dof, conv, kind, symbolic_check=False)
+    ctrl = d.controller()
+    n = dof
+    x0 = np.concatenate([d.reference_pose, np.zeros(n)])
+    x0[:n] += 0.02                                   # start off the constraints
+    f = ctrl.closed_loop()
+    sol = solve_ivp(f, (0, 0.2), x0, method="DOP853", rtol=1e-12, atol=1e-12,
+                    dense_output=True)
+    assert sol.success
+    h = 1e-4
+    for t in (0.05, 0.1, 0.15):
+        ys = [ctrl.outputs.y(sol.sol(t + k * h)[:n]) for k in (-1, 0, 1)]
+        ydd_fd = (ys[0] - 2 * ys[1] + ys[2]) / h ** 2
+        x = sol.sol(t)
+        _, u, _, _ = ctrl.torques(x[:n], x[n:])
+        y, dy, A, Lf2 = ctrl.lie(x[:n], x[n:])
+        np.testing.assert_allclose(Lf2 + A @ u, ydd_fd, atol=2e-4 * max(1, np.abs(ydd_fd).max()))
+        # and it is the LQR's v: y'' = -K z
+        np.testing.assert_allclose(Lf2 + A @ u, -ctrl.K @ ctrl.z(y, dy), atol=1e-8)
+
+
+def test_linearity_check_matches_replacement():                                 # section 2.7
+    th = bc.preset("thesis3")
+    m = bc.derive(3, convention="thesis").numeric(th["params"])
+    res = linearity_check(m, thesis_outputs(3), th["q0"], t_end=0.5)
+    assert np.abs(res["y"][-1]).max() > 0.1                   # the step really moved y
+    assert res["max_error"] < 1e-8
+    np.testing.assert_allclose(res["gain"], 1.0, atol=1e-7)
+    # a plant that differs from the linearized model needs "gain constants" (fig. 2.7)
+    heavier = m.with_params(m3=0.4)
+    res2 = linearity_check(m, thesis_outputs(3), th["q0"], t_end=0.5, plant=heavier)
+    assert res2["max_error"] > 1e-3
+    assert abs(res2["gain"][0] - 1) > 0.05
+
+
+def test_saturation_limits_torques():
+    d = design(3, "physical", "thesis", symbolic_check=False)
+    ctrl = d.controller(u_max=0.5)
+    q = d.reference_pose + np.array([0.0, 0.3, 0.2])
+    M, u, _, _ = ctrl.torques(q, np.zeros(3))
+    assert np.abs(M).max() > 0.5
+    assert np.abs(u).max() <= 0.5
+    np.testing.assert_allclose(u, np.clip(M, -0.5, 0.5))
+
+
+def test_singular_decoupling_is_reported():
+    m = bc.derive(3).numeric()
+    twice_torso = VirtualConstraints([[0, 0, 1], [0, 0, 1]], [0.1, 0.1])
+    ctrl = Controller(m, twice_torso, np.zeros((2, 4)))
+    q = np.array([2.9, 2.6, 0.5])
+    with pytest.raises(SingularDecouplingError, match=r"singular at t = 0.1230 s.*q = \[2.9, 2.6, 0.5\]"):
+        ctrl.torques(q, np.zeros(3), t=0.123)
+
+
+def test_controller_rejects_mismatched_design():
+    m = bc.derive(3).numeric()
+    with pytest.raises(ValueError, match="outputs for 2 inputs"):
+        Controller(m, thesis_outputs(5), np.zeros((4, 8)))
+    with pytest.raises(ValueError, match="K has shape"):
+        Controller(m, thesis_outputs(3), np.zeros((2, 3)))
+
+
+def test_pose_on_outputs_zeroes_them():
+    out = bezier_outputs(5)
+    q = pose_on_outputs(out, bc.preset("rabbit")["q0"])
+    assert np.abs(out.y(q)).max() < 1e-12
+
+
+# ---------------------------------------------------------------------------
+# command line
+# ---------------------------------------------------------------------------
+def run_cli(*args):
+    return subprocess.run([sys.executable, "-m", "biped_course", *args], capture_output=True,
+                          text=True)
+
+
+@pytest.mark.parametrize("dof", [3, 5])
+def test_cli_design_json(dof):
+    out = run_cli("design", "--dof", str(dof), "--json")
+    assert out.returncode == 0, out.stderr
+    res = json.loads(out.stdout)
+    m = 2 if dof == 3 else 4
+    assert res["relative_degree"] == [2] * m
+    assert np.array(res["K"]).shape == (m, 2 * m)
+    assert len(res["poles"]) == 2 * m and all(p[0] < 0 for p in res["poles"])
+    assert 1 <= res["decoupling_cond"] < 1e6
+
+
+def test_cli_design_reproduces_printed_K_with_z3max_half():
+    out = run_cli("design", "--dof", "3", "--convention", "thesis", "--zmax", "0.1", "1",
+                  "0.5", "1", "--vmax", "20", "20", "--json")
+    assert out.returncode == 0, out.stderr
+    np.testing.assert_allclose(json.loads(out.stdout)["K"], lqr.THESIS_K, atol=1e-9)
+
+
+@pytest.mark.parametrize("args", [["--dof", "4"], ["--zmax", "0.1", "1"], ["--vmax", "0", "1"],
+                                  ["--outputs", "magic"], ["--frobnicate"]])
+def test_cli_design_bad_flags(args):
+    out = run_cli("design", *args, "--json")
+    assert out.returncode == 2
+    assert out.stdout == ""
+    assert len(out.stderr.strip().splitlines()) == 1, out.stderr
