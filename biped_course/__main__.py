@@ -1,4 +1,4 @@
-"""Command line: ``python -m biped_course {generate,design,bench} ...``.
+"""Command line: ``python -m biped_course {generate,design,walk,limit-cycle,bench} ...``.
 
 Every command can print JSON (``--json``); bad flags get a one-line error and exit
 code 2.
@@ -8,6 +8,12 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+
+import numpy as np
+
+IVP = ["RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA"]
+GAIT = {(3, "physical"): "walk3", (3, "thesis"): "thesis3", (5, "physical"): "rabbit5",
+        (5, "thesis"): "thesis5"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -40,6 +46,23 @@ def build_parser():
     d.add_argument("--vmax", type=float, nargs="+", help="v_max, (2.131); default (2.133)")
     d.add_argument("--json", action="store_true")
 
+    w = sub.add_parser("walk", help="walk a preset gait (thesis 3.3, 3.5)")
+    w.add_argument("--dof", type=int, default=3, choices=[3, 5])
+    w.add_argument("--convention", default="physical", choices=["physical", "thesis"])
+    w.add_argument("--steps", type=int, default=10)
+    w.add_argument("--method", default="rk4", choices=["rk4", *IVP])
+    w.add_argument("--Ts", type=float, default=1e-3)
+    w.add_argument("--tstep", type=float, default=2.0)
+    w.add_argument("--rtol", type=float, default=1e-8)
+    w.add_argument("--atol", type=float, default=1e-10)
+    w.add_argument("--save", help="write a .png (strobe) or .gif (animation)")
+    w.add_argument("--json", action="store_true")
+
+    lc = sub.add_parser("limit-cycle", help="fixed point and Poincare eigenvalues")
+    lc.add_argument("--dof", type=int, default=3, choices=[3, 5])
+    lc.add_argument("--warmup", type=int, default=20)
+    lc.add_argument("--json", action="store_true")
+
     b = sub.add_parser("bench", help="benchmarks, as ratios to baselines timed alongside")
     b.add_argument("--json", action="store_true")
     b.add_argument("--only", nargs="*", help="names of benchmarks to run")
@@ -64,10 +87,42 @@ def main(argv=None):
             else:
                 for k, v in out.items():
                     print(f"{k}: {v}")
+        elif args.command == "walk":
+            from .gait import build
+            from .plots import save_walk
+            if args.steps < 1:
+                raise ValueError(f"--steps {args.steps}: walk at least one step")
+            wk = build(GAIT[(args.dof, args.convention)])
+            res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
+                          Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
+                          progress=False)
+            out = res.summary()
+            out["gait"] = wk.name
+            if args.save:
+                import matplotlib
+                matplotlib.use("Agg")
+                out["saved"] = str(save_walk(res, args.save))
+            print(json.dumps(out) if args.json else
+                  "\n".join(f"{k}: {v}" for k, v in out.items()))
+        elif args.command == "limit-cycle":
+            from .gait import build
+            from .poincare import fixed_point
+            wk = build(GAIT[(args.dof, "physical")])
+            res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
+            if res.n_steps < args.warmup:
+                raise ValueError(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")
+            fp = fixed_point(wk.hybrid_system(), res.x_final)
+            out = {"gait": wk.name, "fixed_point": fp.x.tolist(),
+                   "eigenvalues": [[float(e.real), float(e.imag)] for e in fp.eigenvalues],
+                   "eigenvalues_abs": np.abs(fp.eigenvalues).tolist(),
+                   "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
+                   "newton_iterations": fp.iterations, "residual": fp.residual}
+            print(json.dumps(out) if args.json else
+                  "\n".join(f"{k}: {v}" for k, v in out.items()))
         elif args.command == "bench":
             from . import bench
             bench.main(as_json=args.json, names=args.only)
-    except ValueError as exc:
+    except (ValueError, RuntimeError) as exc:
         print(f"{ap.prog}: error: {exc}", file=sys.stderr)
         return 2
     return 0

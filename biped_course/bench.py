@@ -114,3 +114,115 @@ def main(as_json=False, names=None):
             print(f"{b['name']:22s} {b['seconds']:.3g} s   {b['baseline']}: "
                   f"{b['baseline_seconds']:.3g} s   ratio {b['ratio']:.3f}")
     return res
+
+
+# ---------------------------------------------------------------------------
+# the walking simulator
+# ---------------------------------------------------------------------------
+def naive_walk(walker, steps, q0, dq0, Ts=1e-3, tstep=2.0):
+    """The naive implementation the simulator is measured against: plain lambdify of
+    D and h (no cse), D inverted at every evaluation, a Python RK4 loop and controller.
+    Same model, outputs, gain and impact rule; returns (completed steps, final state)."""
+    import numpy as np
+    import sympy as sp
+
+    from .model import derive
+    mdl = walker.model
+    sym = derive(mdl.dof, convention=mdl.convention, coords=mdl.coords)
+    args = [list(sym.q), list(sym.dq), list(sym.params.values())]
+    fD = sp.lambdify(args, sym.D, modules="numpy", cse=False)
+    fh = sp.lambdify(args, sym.C * sym.dq + sym.G, modules="numpy", cse=False)
+    fpos = sp.lambdify(args, sym.p[mdl.swing_foot_index], modules="numpy", cse=False)
+    p = [mdl.params[k] for k in sym.params]
+    B, K, out, n = mdl.B, walker.K, walker.outputs, mdl.dof
+
+    def f(x):
+        q, dq = x[:n], x[n:]
+        Dinv = np.linalg.inv(np.array(fD(q, dq, p), float))
+        hv = np.array(fh(q, dq, p), float).ravel()
+        y, dy, H, curv = out.evaluate(q, dq)
+        A = H @ Dinv @ B
+        Lf2 = curv - H @ Dinv @ hv
+        v = -K @ np.column_stack([y, dy]).ravel()
+        u = np.linalg.inv(A) @ (v - Lf2)
+        return np.concatenate([dq, Dinv @ (B @ u - hv)])
+
+    def foot(x):
+        return np.array(fpos(x[:n], x[n:], p), float).ravel()
+    x = np.concatenate([q0, dq0])
+    done = 0
+    for _ in range(steps):
+        t, fy = 0.0, foot(x)[1]
+        while t < tstep:
+            k1 = f(x)
+            k2 = f(x + Ts / 2 * k1)
+            k3 = f(x + Ts / 2 * k2)
+            k4 = f(x + Ts * k3)
+            xn = x + Ts / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+            fx, fyn = foot(xn)
+            if fy > 0 >= fyn and fx > walker.x_dead:
+                break
+            x, fy, t = xn, fyn, t + Ts
+        else:
+            break
+        r = mdl.impact(xn[:n], xn[n:])
+        x = np.concatenate([r.q, r.dq])
+        done += 1
+    return done, x
+
+
+def _walk_pair(name, steps=10):
+    from .gait import build
+    w = build(name)
+    q0, dq0 = w.gait["q0"], w.gait["dq0"]
+    w.walk(2, q0, dq0)                     # compile / warm the kernel
+    res = {}
+    ours = _best(lambda: res.setdefault("r", w.walk(steps, q0, dq0)), repeat=3)
+    r = res["r"]
+    got = {}
+    base = _best(lambda: got.setdefault("n", naive_walk(w, steps, q0, dq0)), repeat=1)
+    note = (f"{r.n_steps} steps ({r.stop_reason}); the naive loop walked {got['n'][0]}; "
+            f"gait {name!r}, RK4, Ts = 1 ms")
+    return ours, base, note
+
+
+def bench_walk10_dof3():
+    ours, base, note = _walk_pair("walk3")
+    return _entry("walk10_dof3", ours, "naive implementation", base, note)
+
+
+def bench_walk10_dof5():
+    ours, base, note = _walk_pair("rabbit5")
+    return _entry("walk10_dof5", ours, "naive implementation", base, note)
+
+
+def bench_rk4_dof3(steps=10):
+    """The RK4 path as walk() runs it (checks, impacts, result assembly) against the
+    same steps through the compiled kernel alone."""
+    import numpy as np
+
+    from . import kernel_template
+    from .gait import build
+    w = build("walk3")
+    q0, dq0 = w.gait["q0"], w.gait["dq0"]
+    w.walk(2, q0, dq0)
+    ours = _best(lambda: w.walk(steps, q0, dq0), repeat=3)
+    n, m = w.model.dof, w.outputs.m
+    sw, hip = w.model.swing_foot_index, w.model.hip
+    N = 2003
+    T, X, CO = np.empty(N), np.empty((N, 2 * n)), np.empty((N, 4 * m + 1))
+    args = w._args()
+
+    def kernel_only():
+        x = np.concatenate([q0, dq0])
+        for _ in range(steps):
+            k, st, te, xe, pt = w.kern.rk4_phase(x, 1e-3, 2.0, *args, sw, hip, w.x_dead,
+                                                 w.fall_height, w.ground_tol, False, T, X, CO)
+            x = w.reset(xe)
+    base = _best(kernel_only, repeat=3)
+    backend = "numba" if getattr(w.kern, "COMPILED", False) else "pure Python (no numba)"
+    return _entry("rk4_dof3", ours, "the compiled loop", base,
+                  f"kernel backend: {backend}; {kernel_template.__name__} compiled per model")
+
+
+BENCHMARKS += [bench_walk10_dof3, bench_walk10_dof5, bench_rk4_dof3]

@@ -59,3 +59,187 @@ def _segments(model):
         else:
             out.append((name, (i, i + 1), "swing"))
     return out
+
+
+# ---------------------------------------------------------------------------
+# walks (thesis 3.4-3.5)
+# ---------------------------------------------------------------------------
+def _fig(nrows, ncols=1, **kw):
+    import matplotlib.pyplot as plt
+    return plt.subplots(nrows, ncols, **kw)
+
+
+def _impact_lines(ax, res):
+    for t in res.impact_times:
+        ax.axvline(t, color="0.8", lw=0.8, zorder=0)
+
+
+def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
+    """Time plots of a walk (the GUI's show figs, fig. 3.7-3.8): q [rad], dq [rad/s],
+    M and u [N m], y [rad].  Grey lines mark impacts.  Returns the figure."""
+    units = {"q": "q [rad]", "dq": "dq [rad/s]", "M": "torque [N m]", "u": "u [N m]",
+             "y": "y [rad]", "dy": "dy [rad/s]"}
+    if axes is None:
+        fig, axes = _fig(len(which), 1, figsize=(8, 2.2 * len(which)), sharex=True)
+    axes = np.atleast_1d(axes)
+    for ax, w in zip(axes, which):
+        data = getattr(res, w)
+        for i in range(data.shape[1]):
+            ax.plot(res.t, data[:, i], lw=1.2, label=f"{w}{i + 1}" if w != "y"
+                    else res.walker.outputs.names[i])
+        if w == "M":
+            for i in range(res.u.shape[1]):
+                ax.plot(res.t, res.u[:, i], "--", lw=1, label=f"u{i + 1} (saturated)")
+        _impact_lines(ax, res)
+        ax.set_ylabel(units[w])
+        ax.legend(loc="upper right", fontsize=7, ncol=2)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("t [s]")
+    fig = axes[0].figure
+    fig.tight_layout()
+    return fig
+
+
+def strobe(res, every=0.05, ax=None, cog=True):
+    """The gait strobe (the GUI's Gait): stick figures every ``every`` seconds, and the
+    centre-of-gravity trajectory.  Returns the axes."""
+    ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(10, 3))[1]
+    P = res.points
+    step = max(1, int(round(every / max(np.diff(res.t[:2])[0] if len(res.t) > 1 else 1, 1e-9))))
+    segs = _segments(res.walker.model)
+    for k in range(0, len(res.t), step):
+        for _, (a, b), role in segs:
+            ax.plot(P[k, [a, b], 0], P[k, [a, b], 1], color={"stance": "C0", "swing": "C1",
+                    "torso": "C2"}[role], lw=1, alpha=0.6)
+    if cog:
+        c = res.cog
+        ax.plot(c[:, 0], c[:, 1], color="red", lw=1.5, label="centre of gravity")
+    ax.axhline(0, color="0.3", lw=1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.plot([], [], color="C0", label="stance leg")
+    ax.plot([], [], color="C1", label="swing leg")
+    ax.plot([], [], color="C2", label="torso")
+    ax.legend(loc="upper left", fontsize=8)
+    ax.set_title(f"{res.n_steps} steps, {res.speed:.2f} m/s")
+    return ax
+
+
+def animate(res, drop=10, interval=None, ax=None):
+    """A FuncAnimation of the walk, every ``drop``-th sample (the GUI's Drop).
+    Show it with ``IPython.display.HTML(anim.to_jshtml())``."""
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation
+    P = res.points
+    c = res.cog
+    idx = np.arange(0, len(res.t), max(1, int(drop)))
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8, 3))
+    else:
+        fig = ax.figure
+    segs = _segments(res.walker.model)
+    colors = {"stance": "C0", "swing": "C1", "torso": "C2"}
+    lines = [ax.plot([], [], color=colors[role], lw=3)[0] for _, _, role in segs]
+    dot, = ax.plot([], [], "o", color="red", ms=7)
+    trail, = ax.plot([], [], color="red", lw=1)
+    ax.axhline(0, color="0.3", lw=1)
+    ax.set_xlim(P[:, :, 0].min() - 0.3, P[:, :, 0].max() + 0.3)
+    ax.set_ylim(min(-0.1, P[:, :, 1].min()), P[:, :, 1].max() + 0.2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    title = ax.set_title("")
+
+    def update(j):
+        k = idx[j]
+        for ln, (_, (a, b), _) in zip(lines, segs):
+            ln.set_data(P[k, [a, b], 0], P[k, [a, b], 1])
+        dot.set_data([c[k, 0]], [c[k, 1]])
+        trail.set_data(c[:k + 1, 0], c[:k + 1, 1])
+        title.set_text(f"t = {res.t[k]:.2f} s, step {res.step[k] + 1}")
+        return lines + [dot, trail, title]
+    dt = (res.t[1] - res.t[0]) if len(res.t) > 1 else 0.001
+    interval = interval or max(10, 1000 * dt * drop)
+    anim = FuncAnimation(fig, update, frames=len(idx), interval=interval, blit=False)
+    plt.close(fig)
+    return anim
+
+
+def state_cut(res, i, ax=None):
+    """State-space cut (fig. 3.10, 3.12, 3.14): q_i against dq_i over the walk, with the
+    post-impact points marked.  Returns the axes."""
+    ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4))[1]
+    ax.plot(res.q[:, i], res.dq[:, i], lw=1, label="trajectory")
+    starts = np.r_[0, np.flatnonzero(np.diff(res.step)) + 1]
+    ax.plot(res.q[starts, i], res.dq[starts, i], "o", ms=4, color="C3", label="after impact")
+    ax.set_xlabel(f"q{i + 1} [rad]")
+    ax.set_ylabel(f"dq{i + 1} [rad/s]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def poincare_map(values, ax=None, label="q"):
+    """The thesis's Poincare maps (fig. 3.11, 3.13, 3.15): (q_i)_k against (q_i)_(k+1)
+    with the diagonal; a fixed point sits on the diagonal."""
+    ax = ax if ax is not None else _fig(1, 1, figsize=(4.5, 4.5))[1]
+    v = np.asarray(values, float)
+    ax.plot(v[:-1], v[1:], "o-", ms=4, lw=0.8, label="iterates")
+    lo, hi = v.min(), v.max()
+    pad = 0.1 * (hi - lo + 1e-9)
+    ax.plot([lo - pad, hi + pad], [lo - pad, hi + pad], "k--", lw=1, label="diagonal")
+    ax.set_xlabel(f"({label})$_k$")
+    ax.set_ylabel(f"({label})$_{{k+1}}$")
+    ax.legend(fontsize=8)
+    ax.set_aspect("equal")
+    return ax
+
+
+def phase_portrait(k, trajectory=None, ax=None, lim=None):
+    """Phase portrait of one closed-loop output, z' = z_dot, z_dot' = -k1 z - k2 z_dot
+    (fig. 3.16): vector field, isoclines (lines of equal slope) and a trajectory
+    (y, dy) if given."""
+    ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4))[1]
+    k1, k2 = k
+    if lim is None:
+        if trajectory is not None:
+            y, dy = trajectory
+            lim = (1.2 * max(np.abs(y).max(), 1e-3), 1.2 * max(np.abs(dy).max(), 1e-3))
+        else:
+            lim = (1.0, 1.0)
+    Z, V = np.meshgrid(np.linspace(-lim[0], lim[0], 17), np.linspace(-lim[1], lim[1], 17))
+    U, W = V, -k1 * Z - k2 * V
+    N = np.hypot(U / lim[0], W / lim[1]) + 1e-12
+    ax.quiver(Z, V, U / N, W / N, color="0.5", angles="xy", label="vector field")
+    zz = np.linspace(-lim[0], lim[0], 2)
+    first = True
+    for slope in (-4, -2, -1, 0, 1, 2, 4):
+        s = slope * lim[1] / lim[0]
+        if abs(s + k2) > 1e-9:
+            ax.plot(zz, -k1 * zz / (s + k2), color="C2", lw=0.8, alpha=0.7,
+                    label="isoclines" if first else None)
+            first = False
+    if trajectory is not None:
+        ax.plot(*trajectory, color="C0", lw=1.2, label="trajectory")
+    ax.set_xlim(-lim[0], lim[0])
+    ax.set_ylim(-lim[1], lim[1])
+    ax.set_xlabel("z [rad]")
+    ax.set_ylabel("dz/dt [rad/s]")
+    ax.legend(fontsize=8, loc="upper right")
+    return ax
+
+
+def save_walk(res, path, drop=20):
+    """Write a walk as PNG (the strobe figure) or GIF (the animation)."""
+    from pathlib import Path
+    path = Path(path)
+    if path.suffix.lower() == ".gif":
+        from matplotlib.animation import PillowWriter
+        animate(res, drop=drop).save(path, writer=PillowWriter(fps=20))
+    elif path.suffix.lower() == ".png":
+        ax = strobe(res)
+        ax.figure.savefig(path, dpi=100, bbox_inches="tight")
+    else:
+        raise ValueError(f"--save {path}: use a .png or .gif file name")
+    return path

@@ -35,6 +35,21 @@ PHYSICAL_DOF3 = {
     "source": "thesis constants (2.132), centres of mass at mid-link",
 }
 
+#: The three-link biped with torso of Grizzle, Abba and Plestan 2001 (IEEE TAC 46(1))
+#: and Westervelt et al. 2007 (r = 1 m legs of 5 kg at r/2, hip mass 15 kg, torso mass
+#: 10 kg at 0.5 m from the hip, g = 9.8), as rigid bodies: the legs are uniform rods
+#: (J = m r^2 / 12; the original's point masses have J = 0), and the hip mass rides
+#: on the torso, which is exact for a point mass at the joint: 25 kg with its CoM at
+#: (10 * 0.5) / 25 = 0.2 m from the hip and J = 10 * 0.3^2 + 15 * 0.2^2 = 1.5 kg m^2.
+THREE_LINK = {
+    "dof": 3, "convention": "physical", "coords": "shape",
+    "params": {"l1": 1.0, "m1": 5.0, "J1": 5.0 / 12, "c1": 0.5,
+               "l2": 1.0, "m2": 5.0, "J2": 5.0 / 12, "c2": 0.5,
+               "l3": 0.5, "m3": 25.0, "J3": 1.5, "c3": 0.2, "g": 9.8},
+    "source": "Grizzle, Abba and Plestan 2001; Westervelt et al. 2007 (hip mass lumped "
+              "into the torso, legs as uniform rods)",
+}
+
 #: RABBIT (Chevallereau et al. 2003, "RABBIT: a testbed for advanced control theory",
 #: IEEE Control Systems Magazine 23(5)), the values used by Westervelt, Grizzle and
 #: Koditschek 2003 ("Hybrid zero dynamics of planar biped walkers", IEEE TAC 48(1)):
@@ -67,7 +82,8 @@ THESIS_DOF5 = {
     "source": "biped_course's choice (the thesis gives no dof-5 constants)",
 }
 
-PRESETS = {"thesis3": THESIS_DOF3, "physical3": PHYSICAL_DOF3, "rabbit": RABBIT,
+PRESETS = {"thesis3": THESIS_DOF3, "physical3": PHYSICAL_DOF3, "threelink": THREE_LINK,
+           "rabbit": RABBIT,
            "thesis5": THESIS_DOF5}
 
 _DEFAULTS = {(3, "thesis"): "thesis3", (3, "physical"): "physical3",

@@ -1,0 +1,185 @@
+"""A generic hybrid system, the model of every impact walker (thesis fig. 2.2, 3.3).
+
+``HybridSystem(flow, guard, reset)``: the state flows by ``flow(t, x)`` until
+``guard(t, x)`` crosses zero going down, then jumps to ``reset(x)``.  Nothing here knows
+about bipeds: the compass gait (:mod:`biped_course.compass`) and the bipeds of
+:mod:`biped_course.simulate` are both built this way, and :mod:`biped_course.poincare`
+works on any of them.
+
+Integrators: fixed-step RK4 (the thesis's default, Ts = 1 ms), the impact located by
+bisection on the last step; or any of scipy's ``solve_ivp`` methods with rtol/atol and
+event location, resampled onto Ts.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+
+
+@dataclass
+class Phase:
+    """One continuous phase: samples ``t``, ``x`` (rows), and how it ended.
+
+    ``status``: 'impact', 'timeout', or a reason a ``check`` gave (e.g. 'fall').
+    ``t_event``, ``x_event``: the state where it ended (the pre-impact state)."""
+    t: np.ndarray
+    x: np.ndarray
+    status: str
+    t_event: float
+    x_event: np.ndarray
+    info: dict = field(default_factory=dict)
+
+
+def rk4_step(f, t, x, dt):
+    k1 = f(t, x)
+    k2 = f(t + dt / 2, x + dt / 2 * k1)
+    k3 = f(t + dt / 2, x + dt / 2 * k2)
+    k4 = f(t + dt, x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+class HybridSystem:
+    """flow(t, x) -> dx/dt; guard(t, x) -> float (impact when it crosses zero going
+    down); reset(x) -> post-impact state.
+
+    Options: ``accept(t, x)`` -- whether a crossing counts (a dead zone); ``check(t, x)``
+    -- None, or a reason to stop (a fall); ``dead_time`` -- no impact in the first
+    seconds of a phase; ``t_max`` -- the longest a phase may take; default integrator
+    settings ``method``, ``Ts``, ``rtol``, ``atol``."""
+
+    def __init__(self, flow, guard, reset, *, accept=None, check=None, dead_time=0.0,
+                 t_max=10.0, method="RK45", Ts=1e-3, rtol=1e-9, atol=1e-11, max_step=0.01,
+                 name=""):
+        self.flow, self.guard, self.reset = flow, guard, reset
+        self.accept, self.check = accept, check
+        self.dead_time, self.t_max = dead_time, t_max
+        self.method, self.Ts, self.rtol, self.atol = method, Ts, rtol, atol
+        self.max_step = max_step      # solve_ivp: a guard crossing twice within one
+        self.name = name              # step would be missed, so steps stay short
+
+    # -- one phase -----------------------------------------------------------
+    def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
+        """Integrate from (t0, x0) to the next accepted impact (or a stop)."""
+        method = method or self.method
+        Ts = Ts or self.Ts
+        t_max = self.t_max if t_max is None else t_max
+        x0 = np.asarray(x0, float)
+        if method.lower() == "rk4":
+            return self._phase_rk4(x0, t0, Ts, t_max)
+        if method not in IVP_METHODS:
+            raise ValueError(f"unknown method {method!r}: use 'rk4' or one of {IVP_METHODS}")
+        return self._phase_ivp(x0, t0, Ts, t_max, method, rtol or self.rtol, atol or self.atol)
+
+    def _accepts(self, t, x):
+        return self.accept is None or self.accept(t, x)
+
+    def _phase_rk4(self, x0, t0, Ts, t_max):
+        f, g = self.flow, self.guard
+        ts, xs = [t0], [x0]
+        t, x = t0, x0
+        gx = g(t, x)
+        while t - t0 < t_max:
+            xn = rk4_step(f, t, x, Ts)
+            if not np.all(np.isfinite(xn)):
+                return Phase(np.array(ts), np.array(xs), "diverged", t, x)
+            gn = g(t + Ts, xn)
+            if (gx > 0 >= gn and t + Ts - t0 > self.dead_time
+                    and self._accepts(t + Ts, xn)):
+                lo, hi = 0.0, Ts
+                for _ in range(50):
+                    mid = (lo + hi) / 2
+                    if g(t + mid, rk4_step(f, t, x, mid)) > 0:
+                        lo = mid
+                    else:
+                        hi = mid
+                xe = rk4_step(f, t, x, hi)
+                return Phase(np.array(ts), np.array(xs), "impact", t + hi, xe)
+            t, x, gx = t + Ts, xn, gn
+            ts.append(t)
+            xs.append(x)
+            if self.check is not None:
+                why = self.check(t, x)
+                if why:
+                    return Phase(np.array(ts), np.array(xs), why, t, x)
+        return Phase(np.array(ts), np.array(xs), "timeout", t, x)
+
+    def _phase_ivp(self, x0, t0, Ts, t_max, method, rtol, atol):
+        f, g = self.flow, self.guard
+        t_end = t0 + t_max
+        segments = []
+        t, x = t0, x0
+        if self.dead_time > 0:
+            sol = solve_ivp(f, (t, min(t0 + self.dead_time, t_end)), x, method=method,
+                            rtol=rtol, atol=atol, dense_output=True)
+            segments.append(sol)
+            t, x = sol.t[-1], sol.y[:, -1]
+
+        def event(tt, xx):
+            return g(tt, xx)
+        event.terminal, event.direction = True, -1
+        check_event = None
+        if self.check is not None:
+            def check_event(tt, xx):
+                return 0.0 if self.check(tt, xx) else 1.0
+            check_event.terminal, check_event.direction = True, -1
+        status, xe, te = "timeout", None, None
+        for _ in range(1000):
+            events = [event] + ([check_event] if check_event else [])
+            sol = solve_ivp(f, (t, t_end), x, method=method, rtol=rtol, atol=atol,
+                            events=events, dense_output=True, max_step=self.max_step)
+            segments.append(sol)
+            if not sol.success:
+                status, te, xe = "diverged", sol.t[-1], sol.y[:, -1]
+                break
+            if sol.status == 1 and len(sol.t_events[0]):
+                te, xe = sol.t_events[0][0], sol.y_events[0][0]
+                if self._accepts(te, xe):
+                    status = "impact"
+                    break
+                # a crossing inside the dead zone: step just past it and go on
+                t = min(te + 1e-7, t_end)
+                x = sol.sol(t)
+                continue
+            if check_event and sol.status == 1 and len(sol.t_events[1]):
+                te, xe = sol.t_events[1][0], sol.y_events[1][0]
+                status = self.check(te, xe) or "stopped"
+                break
+            te, xe = sol.t[-1], sol.y[:, -1]
+            break
+        grid = t0 + np.arange(0.0, te - t0 + 1e-12, Ts)
+        xs = np.empty((len(grid), len(x0)))
+        for seg in segments:
+            lo, hi = seg.t[0], seg.t[-1]
+            mask = (grid >= lo - 1e-12) & (grid <= hi + 1e-12)
+            if mask.any():
+                xs[mask] = seg.sol(grid[mask]).T
+        return Phase(grid, xs, status, float(te), np.asarray(xe, float))
+
+    # -- many phases ---------------------------------------------------------
+    def simulate(self, x0, n_impacts, t0=0.0, **kw):
+        """Phases and resets, up to ``n_impacts`` impacts or a stop.  Returns the list
+        of :class:`Phase`; each phase's ``info['x_plus']`` is its post-impact state."""
+        phases = []
+        t, x = t0, np.asarray(x0, float)
+        for _ in range(n_impacts):
+            ph = self.phase(x, t, **kw)
+            phases.append(ph)
+            if ph.status != "impact":
+                break
+            x = np.asarray(self.reset(ph.x_event), float)
+            ph.info["x_plus"] = x
+            t = ph.t_event
+        return phases
+
+    def return_map(self, x, **kw):
+        """P(x): the post-impact state after one phase from the post-impact state x,
+        and the phase's duration.  Raises ``RuntimeError`` when no impact comes."""
+        ph = self.phase(x, 0.0, **kw)
+        if ph.status != "impact":
+            raise RuntimeError(f"no impact from this state: the phase ended by "
+                               f"{ph.status!r} at t = {ph.t_event:.3f} s")
+        return np.asarray(self.reset(ph.x_event), float), ph.t_event

@@ -1,0 +1,134 @@
+"""Poincare analysis of impact walkers (thesis 3.5, and beyond chapter 4).
+
+The return map P takes the post-impact state of one step to the post-impact state of
+the next (section at impact).  A period-one gait is a fixed point x* = P(x*), found by
+Newton on P(x) - x; it is stable when the eigenvalues of dP/dx at x* lie inside the
+unit circle.  Because every post-impact state lies on the reset image of the guard
+surface, dP has one structural zero eigenvalue; the others are those of P restricted
+to that surface, computed on the image of dP.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class FixedPoint:
+    x: np.ndarray                 # post-impact state of the periodic gait
+    eigenvalues: np.ndarray       # of the return map on the section (n - 1 of them)
+    period: float                 # step time [s]
+    jacobian: np.ndarray          # dP/dx in the full state (central differences)
+    eigenvalues_full: np.ndarray  # eig(dP/dx), with the structural ~0
+    step: float                   # the finite-difference step used
+    iterations: int
+    residual: float               # |P(x) - x| at the returned x
+    step_length: float = float("nan")
+
+    @property
+    def speed(self):
+        """Walking speed = step length / period [m/s]."""
+        return self.step_length / self.period
+
+    @property
+    def stable(self):
+        return bool(np.all(np.abs(self.eigenvalues) < 1))
+
+    @property
+    def spectral_radius(self):
+        return float(np.abs(self.eigenvalues).max())
+
+
+def jacobian(P, x, eps):
+    """Central differences of a map, eps scaled per coordinate."""
+    n = len(x)
+    J = np.empty((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps * max(1.0, abs(x[i]))
+        J[:, i] = (P(x + e) - P(x - e)) / (2 * e[i])
+    return J
+
+
+def section_eigenvalues(J, rank_tol=1e-7):
+    """Eigenvalues of dP restricted to the section: dP maps into the tangent space of
+    the post-impact surface, spanned by its leading left singular vectors."""
+    U, s, _ = np.linalg.svd(J)
+    r = int(np.sum(s > rank_tol * s[0]))
+    r = min(r, len(s) - 1) if len(s) > 1 else r
+    Ur = U[:, :r]
+    return np.linalg.eigvals(Ur.T @ J @ Ur)
+
+
+def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
+    """Period-one fixed point of ``system``'s return map, by Newton on P(x) - x.
+
+    ``system``: any :class:`~biped_course.hybrid.HybridSystem`; ``x0``: a guess of the
+    post-impact state.  ``phase_kw`` go to the integrator (method, Ts, rtol, atol).
+    Raises ``RuntimeError`` when Newton does not converge (with the last residual)."""
+    def P(x):
+        return system.return_map(x, **phase_kw)[0]
+    x = np.asarray(x0, float).copy()
+    res = np.inf
+    for it in range(1, max_iter + 1):
+        Px = P(x)
+        F = Px - x
+        res = float(np.abs(F).max())
+        if res < tol:
+            break
+        J = jacobian(P, x, eps) - np.eye(len(x))
+        dx = np.linalg.lstsq(J, -F, rcond=None)[0]
+        # damped step: never move more than 0.2 in any coordinate at once
+        scale = min(1.0, 0.2 / max(np.abs(dx).max(), 1e-300))
+        x = x + scale * dx
+    else:
+        raise RuntimeError(f"Newton on P(x) - x did not converge in {max_iter} iterations "
+                           f"(residual {res:.3g}); try a better initial guess")
+    J = jacobian(P, x, eps)
+    ph = system.phase(x, 0.0, **phase_kw)
+    sl = system.step_length(ph.x_event) if hasattr(system, "step_length") else float("nan")
+    return FixedPoint(x, section_eigenvalues(J), float(ph.t_event), J, np.linalg.eigvals(J),
+                      eps, it, res, sl)
+
+
+def iterate(system, x0, steps, **phase_kw):
+    """The sequence x_0, P(x_0), P^2(x_0), ... of post-impact states (stops early at a
+    fall).  Returns an array of shape (k + 1, n)."""
+    xs = [np.asarray(x0, float)]
+    for _ in range(steps):
+        try:
+            x, _ = system.return_map(xs[-1], **phase_kw)
+        except RuntimeError:
+            break
+        xs.append(x)
+    return np.array(xs)
+
+
+def _basin_worker(args):
+    system_factory, x, steps, tol, x_star, phase_kw = args
+    system = system_factory()
+    xs = iterate(system, x, steps, **phase_kw)
+    return len(xs) - 1 == steps and float(np.abs(xs[-1] - x_star).max()) < tol
+
+
+def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
+          processes=None, **phase_kw):
+    """Basin of attraction on a grid of perturbations x* + a1 d1 + a2 d2.
+
+    ``system_factory``: a picklable zero-argument callable that builds the system in a
+    worker process; ``directions``: two vectors; ``amplitudes``: two 1-D grids.  Runs
+    on the local cores with multiprocessing.  Returns a boolean array (len(a1),
+    len(a2)): True where the walker returned to x* within ``steps`` steps."""
+    import multiprocessing as mp
+    d1, d2 = (np.asarray(d, float) for d in directions)
+    a1, a2 = (np.asarray(a, float) for a in amplitudes)
+    jobs = [(system_factory, x_star + u * d1 + v * d2, steps, tol, x_star, phase_kw)
+            for u in a1 for v in a2]
+    processes = processes or min(mp.cpu_count(), 2)
+    if processes > 1:
+        with mp.get_context("fork").Pool(processes) as pool:
+            out = pool.map(_basin_worker, jobs)
+    else:
+        out = [_basin_worker(j) for j in jobs]
+    return np.array(out).reshape(len(a1), len(a2))

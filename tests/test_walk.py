@@ -1,0 +1,279 @@
+"""The hybrid core, the walking simulator and the Poincare analysis."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import biped_course as bc
+from biped_course import compass, gait, poincare
+from biped_course.hybrid import HybridSystem
+from biped_course.simulate import Walker, rk4_amplification, rk4_max_step
+
+
+# ---------------------------------------------------------------------------
+# the generic hybrid core
+# ---------------------------------------------------------------------------
+def bouncing_ball(e=0.8):
+    return HybridSystem(lambda t, x: np.array([x[1], -9.81]), lambda t, x: x[0],
+                        lambda x: np.array([0.0, -e * x[1]]), dead_time=1e-3, t_max=5)
+
+
+@pytest.mark.parametrize("method", ["rk4", "RK45", "DOP853"])
+def test_hybrid_core_locates_impacts(method):
+    ball = bouncing_ball()
+    phases = ball.simulate([1.0, 0.0], 3, method=method, Ts=1e-3, rtol=1e-10, atol=1e-12)
+    t1 = np.sqrt(2 / 9.81)                               # first fall from 1 m
+    v1 = 9.81 * t1
+    assert [p.status for p in phases] == ["impact"] * 3
+    assert phases[0].t_event == pytest.approx(t1, abs=1e-9)
+    assert phases[1].t_event == pytest.approx(t1 + 2 * 0.8 * v1 / 9.81, abs=1e-8)
+    np.testing.assert_allclose(phases[0].info["x_plus"], [0.0, 0.8 * v1], atol=1e-8)
+    # samples on the Ts grid
+    assert np.allclose(np.diff(phases[0].t), 1e-3)
+
+
+def test_hybrid_core_dead_zone_accept():
+    # a guard that crosses twice; only the second crossing is accepted
+    hs = HybridSystem(lambda t, x: np.array([1.0]), lambda t, x: np.cos(np.pi * x[0]),
+                      lambda x: x, accept=lambda t, x: x[0] > 1.0, t_max=3)
+    for method in ("rk4", "RK45"):
+        ph = hs.phase([0.0], method=method, rtol=1e-10, atol=1e-12)
+        assert ph.status == "impact"
+        assert ph.t_event == pytest.approx(2.5, abs=1e-6)     # not 0.5: rejected
+
+
+def test_hybrid_core_rejects_unknown_method():
+    with pytest.raises(ValueError, match="unknown method"):
+        bouncing_ball().phase([1.0, 0.0], method="euler")
+
+
+def test_compass_gait_limit_cycle_matches_reference():
+    fp = poincare.fixed_point(compass.compass_gait(), compass.REFERENCE_FIXED_POINT + 0.01)
+    np.testing.assert_allclose(fp.x, compass.REFERENCE_FIXED_POINT, atol=1e-3)
+    assert fp.period == pytest.approx(compass.REFERENCE_PERIOD, abs=1e-3)
+    ev = sorted(fp.eigenvalues, key=lambda z: (round(z.real, 3), z.imag))
+    ref = sorted(compass.REFERENCE_EIGENVALUES, key=lambda z: (round(z.real, 3), z.imag))
+    np.testing.assert_allclose(ev, ref, atol=1e-3)
+    assert len(fp.eigenvalues) == 3 and fp.stable
+    # the structural zero of the full Jacobian
+    assert np.abs(fp.eigenvalues_full).min() < 1e-6
+
+
+def test_compass_gait_basin_in_parallel():
+    x_star = poincare.fixed_point(compass.compass_gait(), compass.REFERENCE_FIXED_POINT).x
+    d1, d2 = np.array([0, 0, 1.0, 0]), np.array([0, 0, 0, 1.0])
+    B = poincare.basin(compass.compass_gait, x_star, (d1, d2), ([0.0, 0.05], [0.0, 3.0]),
+                       steps=15, tol=1e-3, processes=2)
+    assert B.shape == (2, 2)
+    assert B[0, 0] and B[1, 0]            # the fixed point and a small push come back
+    assert not B[1, 1] or not B[0, 1]     # a large push on the stance leg does not
+
+
+# ---------------------------------------------------------------------------
+# the biped walker
+# ---------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def walk3():
+    return gait.build("walk3")
+
+
+@pytest.fixture(scope="module")
+def rabbit():
+    return gait.build("rabbit5")
+
+
+@pytest.mark.parametrize("dof,x0,T", [
+    (3, [3.0, 3.3, 0.1, 0.3, -0.2, 0.1], 2.0),
+    # the unforced five-link robot falls and spins up fast; half a second of it
+    (5, [0.0, 3.1, 3.3, 0.4, 0.05, 0.3, -0.2, 0.4, -0.3, 0.1], 0.5)])
+def test_rk4_energy_conserved_in_unforced_swing(dof, x0, T):
+    """The simulator's RK4 at Ts = 1 ms conserves energy in a passive swing."""
+    from biped_course.hybrid import rk4_step
+    m = bc.numeric_model(dof)
+    n = dof
+    f = lambda t, x: np.concatenate([x[n:], m.accel(x[:n], x[n:])])  # noqa: E731
+    x = np.array(x0, float)
+    E0 = m.energy(x[:n], x[n:])
+    Ek0, Ep0 = m.energies(x[:n], x[n:])
+    for k in range(int(round(T / 1e-3))):
+        x = rk4_step(f, k * 1e-3, x, 1e-3)
+    assert np.abs(x[n:] - x0[n:]).max() > 0.3                 # it moved
+    assert abs(m.energy(x[:n], x[n:]) - E0) / (abs(Ek0) + abs(Ep0)) < 1e-8
+
+
+@pytest.mark.parametrize("name,steps", [("walk3", 100), ("rabbit5", 100)])
+def test_preset_gaits_walk_100_steps_stably(name, steps):
+    w = gait.build(name)
+    r = w.walk(steps, w.gait["q0"], w.gait["dq0"], progress=False)
+    assert r.n_steps == steps and not r.fell, r.stop_reason
+    # converged: the last step times agree
+    assert np.ptp(r.step_times[-5:]) < 1e-4
+    fp = poincare.fixed_point(w.hybrid_system(), r.x_final)
+    assert fp.stable, fp.eigenvalues
+    assert fp.spectral_radius < 0.9
+    assert fp.period == pytest.approx(r.period, rel=1e-3)
+    assert fp.speed > 0.3
+
+
+def test_impact_invariants_at_simulated_impacts(rabbit):
+    r = rabbit.walk(4, rabbit.gait["q0"], rabbit.gait["dq0"])
+    m = rabbit.model
+    n = m.dof
+    for k in range(3):
+        # the last sample of step k and the first of step k+1
+        last = np.flatnonzero(r.step == k)[-1]
+        nxt = last + 1
+        # re-run the event: integrate from the last sample to the impact
+        ph, _, _ = rabbit.phase(np.r_[r.q[last], r.dq[last]], 1e-3, 0.01)
+        assert ph.status == "impact"
+        xe = ph.x_event
+        res = m.impact(xe[:n], xe[n:])
+        np.testing.assert_allclose(m.J_end(xe[:n]) @ res.dq_extended, 0, atol=1e-12)
+        pc = m.swing_foot(xe[:n])
+        L0 = m.angular_momentum(xe[:n], xe[n:], about=pc)
+        L1 = m.angular_momentum(res.q, res.dq)
+        assert L1 == pytest.approx(L0, rel=1e-10)
+        np.testing.assert_allclose(np.r_[res.q, res.dq], np.r_[r.q[nxt], r.dq[nxt]], atol=1e-12)
+        assert res.friction_ratio < 1.0         # a friction coefficient of 1 suffices
+
+
+def test_results_continuous_across_steps(walk3):
+    r = walk3.walk(5, walk3.gait["q0"], walk3.gait["dq0"])
+    P = r.points
+    sw = walk3.model.swing_foot_index
+    # at an impact the legs swap labels: point i after is point mirror[i] before
+    mirror = list(range(sw, -1, -1)) + list(range(sw + 1, P.shape[1]))
+    for k in range(1, 5):
+        first = np.flatnonzero(r.step == k)[0]
+        np.testing.assert_allclose(P[first], P[first - 1, mirror], atol=5e-3)
+    inside = np.diff(r.step) == 0
+    jumps = np.abs(np.diff(P, axis=0)).max(axis=(1, 2))[inside]
+    assert jumps.max() < 5e-3                 # no point jumps within a step
+    # each new stance foot is where the swing foot landed
+    for k in range(1, 5):
+        first = np.flatnonzero(r.step == k)[0]
+        np.testing.assert_allclose(P[first, 0], P[first - 1, sw], atol=2e-3)
+    assert np.all(np.diff(r.t) > 0)
+
+
+def test_walk_can_be_continued(walk3):
+    q0, dq0 = walk3.gait["q0"], walk3.gait["dq0"]
+    full = walk3.walk(6, q0, dq0)
+    half = walk3.walk(3, q0, dq0)
+    rest = walk3.walk(3, start=half)
+    assert rest.n_steps == 6 and len(rest.t) == len(full.t)
+    np.testing.assert_allclose(rest.x_final, full.x_final, atol=1e-12)
+    np.testing.assert_allclose(rest.points[-1], full.points[-1], atol=1e-12)
+
+
+def test_solve_ivp_agrees_with_rk4(walk3):
+    q0, dq0 = walk3.gait["q0"], walk3.gait["dq0"]
+    a = walk3.walk(3, q0, dq0)
+    b = walk3.walk(3, q0, dq0, method="DOP853", rtol=1e-10, atol=1e-12)
+    assert b.n_steps == 3
+    np.testing.assert_allclose(a.step_times, b.step_times, atol=2e-5)
+    assert np.allclose(np.diff(b.t[b.step == 0]), 1e-3)      # resampled onto Ts
+    np.testing.assert_allclose(a.x_final, b.x_final, atol=1e-4)
+
+
+def test_fall_is_detected(walk3):
+    weak = walk3.with_(u_max=2.0)            # motors too weak to hold the torso
+    r = weak.walk(5, walk3.gait["q0"], walk3.gait["dq0"])
+    assert r.fell and "fell at step" in r.stop_reason
+    assert r.n_steps < 5
+
+
+def test_rk4_step_too_large_is_detected(walk3):
+    q0, dq0 = walk3.gait["q0"], walk3.gait["dq0"]
+    r = walk3.walk(3, q0, dq0, Ts=0.25)
+    assert "too large" in r.stop_reason and r.n_steps == 0 and not r.fell
+    stiff = gait.build("walk3", vmax=[5000.0, 5000.0])      # poles near -1000 1/s
+    r2 = stiff.walk(3, q0, dq0, Ts=5e-3)
+    assert "too large" in r2.stop_reason
+    assert stiff.walk(1, q0, dq0, Ts=2e-4).n_steps == 1   # a small enough step is fine
+
+
+def test_rk4_stability_function():
+    assert rk4_amplification(-2.785) == pytest.approx(1.0, abs=2e-3)
+    assert rk4_max_step(-100.0) == pytest.approx(0.02785, rel=1e-3)
+
+
+def test_step_longer_than_tstep(walk3):
+    r = walk3.walk(3, walk3.gait["q0"], walk3.gait["dq0"], tstep=0.3)
+    assert "longer than tstep" in r.stop_reason and r.n_steps == 0
+
+
+def test_singular_decoupling_ends_the_walk(walk3):
+    picky = walk3.with_(cond_max=1.01)
+    r = picky.walk(3, walk3.gait["q0"], walk3.gait["dq0"])
+    assert "decoupling matrix L_g L_f h is singular at t =" in r.stop_reason
+
+
+def test_thesis_settings_reported_honestly():
+    w = gait.build("thesis3")
+    q0, dq0 = w.gait["q0"], w.gait["dq0"]
+    # errata 5: the printed q0 has the swing foot under the ground
+    assert w.model.swing_foot(q0)[1] < -0.03
+    crossing = w.with_(impact_rule="crossing").walk(3, q0, dq0)
+    assert crossing.fell and "through the ground" in crossing.stop_reason
+    contact = w.walk(10, q0, dq0)              # the thesis's y_end <= 0 rule (2.75)
+    assert contact.steps[0].duration == 0.0     # an impact at t = 0
+    # then the robot shuffles: every step is as long as the dead zone
+    np.testing.assert_allclose(contact.step_lengths[1:], w.x_dead, atol=1e-3)
+
+
+def test_find_gait_reproduces_the_preset():
+    rows = gait.find_gait(3, torsos=[0.2])
+    assert rows[0]["walked"] == 20 and rows[0]["clearance"] > -1e-9
+    w = gait.build("walk3")
+    r = w.walk(20, w.gait["q0"], w.gait["dq0"])
+    fp = poincare.fixed_point(w.hybrid_system(), r.x_final)
+    np.testing.assert_allclose(rows[0]["fixed_point"], fp.x, atol=1e-8)
+
+
+# ---------------------------------------------------------------------------
+# command line
+# ---------------------------------------------------------------------------
+def cli(*args):
+    return subprocess.run([sys.executable, "-m", "biped_course", *args], capture_output=True,
+                          text=True)
+
+
+@pytest.mark.parametrize("dof", [3, 5])
+def test_cli_walk_json(dof, tmp_path):
+    png = tmp_path / "walk.png"
+    out = cli("walk", "--dof", str(dof), "--steps", "3", "--json", "--save", str(png))
+    assert out.returncode == 0, out.stderr
+    res = json.loads(out.stdout)
+    assert {"steps", "fell", "stop_reason", "period", "speed", "wall_s"} <= set(res)
+    assert res["steps"] == 3 and res["fell"] is False and res["speed"] > 0
+    assert png.stat().st_size > 10_000
+
+
+def test_cli_limit_cycle_json():
+    out = cli("limit-cycle", "--dof", "3", "--json")
+    assert out.returncode == 0, out.stderr
+    res = json.loads(out.stdout)
+    assert len(res["fixed_point"]) == 6
+    assert all(a < 1 for a in res["eigenvalues_abs"])
+    assert np.allclose(np.hypot(*np.array(res["eigenvalues"]).T), res["eigenvalues_abs"])
+    assert res["period"] > 0 and res["speed"] > 0
+
+
+@pytest.mark.parametrize("args", [["walk", "--dof", "4"], ["walk", "--steps", "0"],
+                                  ["walk", "--method", "euler"], ["walk", "--save", "x.bmp"],
+                                  ["limit-cycle", "--dof", "2"], ["walk", "--Ts", "-1"]])
+def test_cli_walk_bad_flags(args):
+    out = cli(*args)
+    assert out.returncode == 2
+    assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+
+
+def test_cli_bench_json_contract():
+    out = cli("bench", "--json", "--only", "rhs_dof5")
+    assert out.returncode == 0, out.stderr
+    b = json.loads(out.stdout)["benchmarks"][0]
+    assert {"name", "seconds", "baseline", "baseline_seconds", "ratio"} <= set(b)
+    assert b["name"] == "rhs_dof5" and b["ratio"] == pytest.approx(b["seconds"] / b["baseline_seconds"])
