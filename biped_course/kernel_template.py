@@ -3,14 +3,18 @@
 This file is not imported as a module.  Its source is appended to a model's generated
 dynamics and kinematics code (``D``, ``h``, ``positions``) to form that model's
 ``kernel.py`` in the disk cache, where numba compiles it (``cache=True``: once per
-machine).  Without numba the same code runs as plain Python, slower but identical.
+machine).  Without numba (or with BIPED_COURSE_NO_NUMBA=1) the same code runs as
+plain Python, slower but identical.
 Status codes are those of :data:`biped_course.simulate.STATUS`.
 """
 import math
+import os
 
 import numpy as np
 
 try:
+    if os.environ.get("BIPED_COURSE_NO_NUMBA"):
+        raise ImportError("BIPED_COURSE_NO_NUMBA is set")
     from numba import njit as _njit
 
     def jit(f):

@@ -168,6 +168,22 @@ def test_walk_can_be_continued(walk3):
     np.testing.assert_allclose(rest.points[-1], full.points[-1], atol=1e-12)
 
 
+def test_pure_python_fallback_walks_the_same(walk3):
+    """Without numba the kernel runs as plain Python and gives the same walk."""
+    import os
+    code = ("import numpy as np, json, biped_course.gait as g\n"
+            "w = g.build('walk3'); r = w.walk(1, w.gait['q0'], w.gait['dq0'])\n"
+            "print(json.dumps({'compiled': w.kern.COMPILED, 'x': r.x_final.tolist()}))\n")
+    env = {**os.environ, "BIPED_COURSE_NO_NUMBA": "1"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert out.returncode == 0, out.stderr
+    res = json.loads(out.stdout.strip().splitlines()[-1])
+    assert res["compiled"] is False
+    ref = walk3.walk(1, walk3.gait["q0"], walk3.gait["dq0"])
+    assert walk3.kern.COMPILED
+    np.testing.assert_allclose(res["x"], ref.x_final, atol=1e-10)
+
+
 def test_solve_ivp_agrees_with_rk4(walk3):
     q0, dq0 = walk3.gait["q0"], walk3.gait["dq0"]
     a = walk3.walk(3, q0, dq0)

@@ -1,0 +1,298 @@
+"""Autograded exercises: ``check_...()`` functions the chapter notebooks call.
+
+Each check prints what is right or wrong in the student's answer, with a hint, and
+returns True or False.  The solutions (``notebooks/solutions/``) run through the same
+checks in CI.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+OK, NO = "\u2714", "\u2718"
+
+
+def _report(ok, msg):
+    print(f"{OK if ok else NO} {msg}")
+    return bool(ok)
+
+
+def _array(answer, shape, name):
+    try:
+        a = np.asarray(answer, dtype=float)
+    except (TypeError, ValueError):
+        return None, _report(False, f"{name} must be numbers, got {answer!r}")
+    if a.shape != shape:
+        return None, _report(False, f"{name} has shape {a.shape}, expected {shape}")
+    if not np.all(np.isfinite(a)):
+        return None, _report(False, f"{name} contains NaN or inf")
+    return a, None
+
+
+def _angles_equal(a, b, tol):
+    return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))).max() < tol
+
+
+# -- chapter 1: coordinates ---------------------------------------------------------
+def check_shape_to_relative(q_shape, q_rel):
+    """Chapter 1: q_rel are the DH relative coordinates of the dof-5 pose q_shape."""
+    from .kinematics import shape2rel
+    q_rel, bad = _array(q_rel, (5,), "q_rel")
+    if q_rel is None:
+        return bad
+    ref = shape2rel(q_shape)
+    if _angles_equal(q_rel, ref, 1e-6):
+        return _report(True, "right: these DH angles give the same robot (angles are equal "
+                             "modulo 2 pi)")
+    wrong = [i + 1 for i in range(5) if not _angles_equal(q_rel[i], ref[i], 1e-6)]
+    hint = " Look at the swing knee: its DH angle is -q4 (errata 8)." if wrong == [4] else ""
+    return _report(False, f"q_rel{wrong} are off.{hint} Recall q_rel = R q_shape + phi (2.25).")
+
+
+def check_hip_position(p_hip, dof=3, q=None):
+    """Chapter 1: the hip position of the thesis's dof-3 initial pose (2.22)."""
+    from .numeric import numeric_model
+    from .presets import preset
+    p_hip, bad = _array(p_hip, (2,), "p_hip")
+    if p_hip is None:
+        return bad
+    th = preset("thesis3")
+    m = numeric_model(3, th["params"], convention="thesis")
+    ref = m.positions(th["q0"] if q is None else q)[1]
+    if np.allclose(p_hip, ref, atol=1e-6):
+        return _report(True, f"right: the hip is at ({ref[0]:.4f}, {ref[1]:.4f}) m")
+    if np.allclose(p_hip, -ref, atol=1e-6):
+        return _report(False, "the sign is flipped: p1 = l1 [cos(-pi/2 - q1 - q3), "
+                              "sin(-pi/2 - q1 - q3)] points from the foot up to the hip")
+    return _report(False, f"not quite: check (2.22) with q1 + q3 = {th['q0'][0] + th['q0'][2]:.4f}")
+
+
+# -- chapter 2: Lagrange --------------------------------------------------------------
+def check_D11_physical(expr):
+    """Chapter 2: D[0, 0] of the physical dof-3 model (a sympy expression in the
+    model's symbols)."""
+    import sympy as sp
+
+    from .model import derive
+    sym = derive(3)
+    try:
+        diff = sp.simplify(sp.expand(sp.sympify(expr) - sym.D[0, 0]))
+    except (sp.SympifyError, TypeError):
+        return _report(False, f"could not read {expr!r} as a sympy expression")
+    if diff == 0:
+        return _report(True, "right: m1 c1^2 + J1 + (m2 + m3) l1^2 (the rest of the robot rides "
+                             "on the hip)")
+    return _report(False, f"off by {diff}. Which masses move when only q1 turns? All of them: "
+                          "the stance leg about the foot, the rest with the hip.")
+
+
+def check_property_of_C(answer):
+    """Chapter 2: which property holds -- 'C symmetric' or 'Ddot - 2C skew'?"""
+    a = str(answer).lower().replace(" ", "")
+    if "skew" in a and "2c" in a:
+        return _report(True, "right: D' - 2C is skew-symmetric with the Christoffel C "
+                             "(errata 2: the thesis calls C symmetric)")
+    if "sym" in a:
+        return _report(False, "C is not symmetric: compare C[0,1] and C[1,0] of the thesis model")
+    return _report(False, "answer 'C symmetric' or 'Ddot - 2C skew'")
+
+
+# -- chapter 3: impact ----------------------------------------------------------------
+def _impact_case():
+    from .numeric import numeric_model
+    m = numeric_model(3)
+    a = 0.3
+    q = np.array([np.pi - a - 0.1, np.pi + a - 0.1, 0.1])
+    dq = np.array([0.5, -1.2, 0.1])
+    return m, q, dq
+
+
+def check_post_impact_velocity(dq_plus):
+    """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case."""
+    m, q, dq = _impact_case()
+    dq_plus, bad = _array(dq_plus, (3,), "dq_plus")
+    if dq_plus is None:
+        return bad
+    r = m.impact(q, dq)
+    if np.allclose(dq_plus, r.dq, atol=1e-6):
+        return _report(True, "right: one linear solve of (2.66), then the relabelling (2.72)")
+    if np.allclose(dq_plus, r.dq_extended[:3], atol=1e-6):
+        return _report(False, "that is dq_I+ before the relabelling: apply Q (2.72)")
+    if np.allclose(dq_plus, m.Q @ dq, atol=1e-6):
+        return _report(False, "that is only the relabelling: the impact changes the velocities")
+    return _report(False, "not right: solve [[D_I, -J'], [J, 0]] [dq_I+; F] = [D_I dq_I-; 0]")
+
+
+def check_friction(mu):
+    """Chapter 3: the smallest friction coefficient for which the impact of the
+    chapter's case does not slip (2.64)."""
+    m, q, dq = _impact_case()
+    r = m.impact(q, dq)
+    try:
+        mu = float(mu)
+    except (TypeError, ValueError):
+        return _report(False, f"mu must be a number, got {mu!r}")
+    if abs(mu - r.friction_ratio) < 1e-6:
+        return _report(True, f"right: mu > |F_x / F_y| = {r.friction_ratio:.4f}")
+    return _report(False, "compare the two components of the impulse F: mu must exceed |Fx/Fy|")
+
+
+# -- chapter 4: Lie derivatives ------------------------------------------------------
+def check_relative_degree(r, system="triple integrator, y = x1"):
+    """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1."""
+    try:
+        r = int(r)
+    except (TypeError, ValueError):
+        return _report(False, f"the relative degree is a whole number, got {r!r}")
+    if r == 3:
+        return _report(True, "right: y''' = u is the first derivative that sees u")
+    return _report(False, f"differentiate y until u appears: L_g h = 0, L_g L_f h = 0, ... "
+                          f"({r} is {'too small' if r < 3 else 'too large'})")
+
+
+def check_decoupling_matrix(A, q=None):
+    """Chapter 4: the thesis's decoupling matrix L_g L_f h at the linearity check's
+    initial pose (thesis model and constants, outputs (2.113))."""
+    from .control import Controller, pose_on_outputs
+    from .numeric import numeric_model
+    from .outputs import thesis_outputs
+    from .presets import preset
+    A, bad = _array(A, (2, 2), "A")
+    if A is None:
+        return bad
+    th = preset("thesis3")
+    m = numeric_model(3, th["params"], convention="thesis")
+    out = thesis_outputs(3)
+    q = pose_on_outputs(out, th["q0"]) if q is None else q
+    ref = Controller(m, out, np.zeros((2, 4))).lie(q, np.zeros(3))[2]
+    if np.allclose(A, ref, atol=1e-8):
+        return _report(True, "right: dh/dq D^-1 B, from one linear solve")
+    if np.allclose(A, ref[::-1], atol=1e-8):
+        return _report(False, "the rows are swapped: y1 is the torso q3, y2 the swing leg q2")
+    return _report(False, "L_g L_f h = (dh/dq) D^-1 B: solve D X = B, then take the rows of "
+                          "q3 and q2")
+
+
+# -- chapter 5: LQR -------------------------------------------------------------------
+def check_lqr_gain(K, z_max, v_max):
+    """Chapter 5: the LQR gain for the thesis's linear replacement and given bounds."""
+    from .lqr import design
+    K, bad = _array(K, (2, 4), "K")
+    if K is None:
+        return bad
+    ref = design([2, 2], z_max, v_max).K
+    if np.allclose(K, ref, rtol=1e-6, atol=1e-8):
+        return _report(True, "right: K = R^-1 B' P (2.130)")
+    return _report(False, "use Q = diag(1/z_max^2), R = diag(1/v_max^2) (2.131) and solve "
+                          "(2.129); each block is the double-integrator gain "
+                          "[sqrt(q1/r), sqrt(q2/r + 2 sqrt(q1/r))]")
+
+
+def check_poles(poles, K):
+    """Chapter 5: the closed-loop poles of Az - Bz K (2.135)-(2.136)."""
+    from .lqr import linear_replacement_numeric
+    Az, Bz, _, _ = linear_replacement_numeric([2, 2])
+    ref = np.sort_complex(np.linalg.eigvals(Az - Bz @ np.asarray(K, float)))
+    try:
+        got = np.sort_complex(np.asarray(poles, complex).ravel())
+    except (TypeError, ValueError):
+        return _report(False, "poles must be numbers")
+    if got.shape == ref.shape and np.allclose(got, ref, atol=1e-3):
+        return _report(True, "right: the roots of |sI - (Az - Bz K)| = 0 (2.136)")
+    return _report(False, f"expected {len(ref)} poles, the eigenvalues of Az - Bz K")
+
+
+# -- chapter 6: simulation ------------------------------------------------------------
+def check_rk4_limit(Ts_max, lam=-100.0):
+    """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s)."""
+    from .simulate import rk4_max_step
+    ref = rk4_max_step(lam)
+    try:
+        Ts_max = float(Ts_max)
+    except (TypeError, ValueError):
+        return _report(False, f"Ts_max must be a number, got {Ts_max!r}")
+    if abs(Ts_max - ref) < 1e-3 * ref:
+        return _report(True, f"right: |R(lam Ts)| = 1 at lam Ts = {lam * ref:.4f}")
+    if abs(Ts_max - 2 / abs(lam)) < 1e-3 * ref:
+        return _report(False, "that is explicit Euler's limit 2/|lam|; RK4 reaches further")
+    return _report(False, "find Ts with |1 + z + z^2/2 + z^3/6 + z^4/24| = 1 for z = lam Ts")
+
+
+def check_step_period(T, gait_name="walk3"):
+    """Chapter 6: the converged step period of a gait preset (within 1 ms)."""
+    from .gait import walk
+    r = walk(gait_name, 30)
+    try:
+        T = float(T)
+    except (TypeError, ValueError):
+        return _report(False, f"T must be a number, got {T!r}")
+    if abs(T - r.period) < 1e-3:
+        return _report(True, f"right: {r.period:.4f} s")
+    return _report(False, "walk long enough for the steps to converge, then read the last "
+                          "step time (result.step_times[-1])")
+
+
+# -- chapter 7: Poincare ----------------------------------------------------------------
+def check_stability(eigenvalues, stable):
+    """Chapter 7: is a gait with these return-map eigenvalues stable?"""
+    ev = np.asarray(eigenvalues, complex)
+    truth = bool(np.all(np.abs(ev) < 1))
+    if bool(stable) == truth:
+        return _report(True, f"right: the spectral radius is {np.abs(ev).max():.3f}")
+    return _report(False, "stable means every eigenvalue inside the unit circle: |lambda| < 1")
+
+
+def check_compass_period(T):
+    """Chapter 7: the step time of the passive compass gait (Goswami et al. 1998)."""
+    from .compass import compass_gait
+    from .poincare import fixed_point
+    from .compass import REFERENCE_FIXED_POINT
+    fp = fixed_point(compass_gait(), REFERENCE_FIXED_POINT)
+    try:
+        T = float(T)
+    except (TypeError, ValueError):
+        return _report(False, f"T must be a number, got {T!r}")
+    if abs(T - fp.period) < 1e-3:
+        return _report(True, f"right: {fp.period:.4f} s per step")
+    return _report(False, "find the fixed point with poincare.fixed_point and read .period")
+
+
+# -- chapter 8: five links -------------------------------------------------------------
+def check_total_mass(M):
+    """Chapter 8: RABBIT's total mass."""
+    from .presets import RABBIT
+    ref = sum(v for k, v in RABBIT["params"].items() if k.startswith("m"))
+    try:
+        M = float(M)
+    except (TypeError, ValueError):
+        return _report(False, f"M must be a number, got {M!r}")
+    if abs(M - ref) < 1e-9:
+        return _report(True, f"right: {ref:g} kg")
+    return _report(False, "add m1..m5: two shins, two thighs and the torso")
+
+
+def check_knee_clearance(knee_peak):
+    """Chapter 8: a mid-step swing-knee bend (rad) that keeps the RABBIT swing foot
+    above the ground ahead of the dead zone."""
+    from .gait import clearance, design_outputs
+    from .numeric import numeric_model
+    try:
+        k = float(knee_peak)
+    except (TypeError, ValueError):
+        return _report(False, f"the knee bend must be a number, got {knee_peak!r}")
+    out = design_outputs(5, 0.25, 0.25)
+    out.alpha[2] = out.alpha[2] / out.alpha[2].max() * k
+    low, _ = clearance(numeric_model(5), out, 0.04)
+    if low > 0:
+        return _report(True, f"right: the foot clears the ground by at least {1000 * low:.1f} mm")
+    return _report(False, f"the foot dips {-1000 * low:.1f} mm under the ground: bend the knee more")
+
+
+# -- chapter 9: dashboard ------------------------------------------------------------------
+def check_dashboard_walk(dash, steps=10):
+    """Chapter 9: the dashboard's last walk completed ``steps`` steps without a fall."""
+    r = getattr(dash, "result", None)
+    if r is None:
+        return _report(False, "press Walk first")
+    if r.fell or r.n_steps < steps:
+        return _report(False, f"the last walk: {r.stop_reason}")
+    return _report(True, f"right: {r.n_steps} steps at {r.speed:.2f} m/s")
