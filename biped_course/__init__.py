@@ -9,7 +9,12 @@ Main entry points::
 
 Heavy modules (sympy) are imported on first use only.
 """
+import os as _os
+
 __version__ = "0.1.0"
+
+#: Fast mode for CI (BIPED_COURSE_FAST=1): notebooks shorten horizons, never checks.
+FAST = _os.environ.get("BIPED_COURSE_FAST") == "1"
 
 _LAZY = {
     "derive": ("model", "derive"),

@@ -97,18 +97,21 @@ def check_property_of_C(answer):
 
 
 # -- chapter 3: impact ----------------------------------------------------------------
-def _impact_case():
+def impact_case():
+    """Chapter 3's impact: the three-link biped (presets.THREE_LINK) just before its
+    swing foot lands 0.59 m ahead, falling at 0.3 m/s."""
     from .numeric import numeric_model
-    m = numeric_model(3)
+    from .presets import preset
+    m = numeric_model(3, preset("threelink")["params"])
     a = 0.3
-    q = np.array([np.pi - a - 0.1, np.pi + a - 0.1, 0.1])
-    dq = np.array([0.5, -1.2, 0.1])
+    q = np.array([np.pi + a - 0.2, np.pi - a - 0.2, 0.2])
+    dq = np.array([0.8, 0.2, 0.0])
     return m, q, dq
 
 
 def check_post_impact_velocity(dq_plus):
     """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case."""
-    m, q, dq = _impact_case()
+    m, q, dq = impact_case()
     dq_plus, bad = _array(dq_plus, (3,), "dq_plus")
     if dq_plus is None:
         return bad
@@ -125,7 +128,7 @@ def check_post_impact_velocity(dq_plus):
 def check_friction(mu):
     """Chapter 3: the smallest friction coefficient for which the impact of the
     chapter's case does not slip (2.64)."""
-    m, q, dq = _impact_case()
+    m, q, dq = impact_case()
     r = m.impact(q, dq)
     try:
         mu = float(mu)
@@ -271,8 +274,8 @@ def check_total_mass(M):
 
 
 def check_knee_clearance(knee_peak):
-    """Chapter 8: a mid-step swing-knee bend (rad) that keeps the RABBIT swing foot
-    above the ground ahead of the dead zone."""
+    """Chapter 8: a peak swing-knee bend (rad) that keeps the RABBIT swing foot above
+    the ground during the whole swing (the legs passing each other included)."""
     from .gait import clearance, design_outputs
     from .numeric import numeric_model
     try:
@@ -281,7 +284,7 @@ def check_knee_clearance(knee_peak):
         return _report(False, f"the knee bend must be a number, got {knee_peak!r}")
     out = design_outputs(5, 0.25, 0.25)
     out.alpha[2] = out.alpha[2] / out.alpha[2].max() * k
-    low, _ = clearance(numeric_model(5), out, 0.04)
+    low, _ = clearance(numeric_model(5), out, -np.inf)     # the whole swing, knees bend
     if low > 0:
         return _report(True, f"right: the foot clears the ground by at least {1000 * low:.1f} mm")
     return _report(False, f"the foot dips {-1000 * low:.1f} mm under the ground: bend the knee more")

@@ -1,12 +1,8 @@
-import os
-import tempfile
-
 import numpy as np
 import pytest
 
-# A private disk cache per test session, so the tests exercise derivation and code
-# generation themselves and never read a stale cache of the user's.
-os.environ.setdefault("BIPED_COURSE_CACHE", tempfile.mkdtemp(prefix="biped_course_test_"))
+# the repository's conftest.py gives every test session a fresh model cache, so the
+# tests exercise derivation and code generation themselves
 
 
 @pytest.fixture

@@ -1,0 +1,55 @@
+"""Every check accepts the right answer and explains a wrong one (the solutions
+notebooks run the right answers through nbmake too)."""
+import numpy as np
+import pytest
+
+import biped_course as bc
+from biped_course import exercises as ex
+from biped_course import lqr
+
+
+@pytest.mark.parametrize("call", [
+    lambda: ex.check_shape_to_relative([0.1, 2.9, 3.4, 0.5, 0.2], [1, 2, 3, 4, 5]),
+    lambda: ex.check_shape_to_relative([0.1, 2.9, 3.4, 0.5, 0.2], None),
+    lambda: ex.check_hip_position([0.3, 0.9]),
+    lambda: ex.check_hip_position("here"),
+    lambda: ex.check_D11_physical("J1 + m1*c1**2"),
+    lambda: ex.check_D11_physical("not an expression ((("),
+    lambda: ex.check_property_of_C("C symmetric"),
+    lambda: ex.check_post_impact_velocity([0, 0, 0]),
+    lambda: ex.check_friction(0.1),
+    lambda: ex.check_relative_degree(2),
+    lambda: ex.check_decoupling_matrix(np.eye(2)),
+    lambda: ex.check_lqr_gain(np.zeros((2, 4)), [0.1, 1, 0.1, 1], [20, 20]),
+    lambda: ex.check_poles([-1, -2, -3, -4], lqr.THESIS_K),
+    lambda: ex.check_rk4_limit(0.02),
+    lambda: ex.check_step_period(0.5),
+    lambda: ex.check_stability([1.1, 0.2], True),
+    lambda: ex.check_compass_period(0.5),
+    lambda: ex.check_total_mass(20),
+    lambda: ex.check_knee_clearance(0.0),
+])
+def test_wrong_answers_are_refused_with_a_reason(call, capsys):
+    assert call() is False
+    out = capsys.readouterr().out
+    assert out.startswith("\u2718") and len(out) > 20
+
+
+def test_hints_name_the_mistake(capsys):
+    q = np.array([0.1, 2.9, 3.4, 0.5, 0.2])
+    q1, q2, q3, q4, q5 = q
+    ex.check_shape_to_relative(q, [-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, q4, q2 - np.pi])
+    assert "errata 8" in capsys.readouterr().out
+    m, qq, dq = ex.impact_case()
+    ex.check_post_impact_velocity(m.impact(qq, dq).dq_extended[:3])
+    assert "relabelling" in capsys.readouterr().out
+
+
+def test_right_answers_pass():
+    m, q, dq = ex.impact_case()
+    assert ex.check_post_impact_velocity(m.impact(q, dq).dq)
+    assert ex.check_friction(m.impact(q, dq).friction_ratio)
+    assert ex.check_relative_degree(3)
+    assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
+                             [0.2, 2, 0.05, 0.5], [10, 40])
+    assert ex.check_total_mass(32.0)
