@@ -1,0 +1,96 @@
+"""The dashboard in a real browser: served by Voila on localhost, driven by Playwright
+in Debian's Chromium (no browser download; .ci/run installs /usr/bin/chromium)."""
+import socket
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+CHROMIUM = "/usr/bin/chromium"
+NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
+pytestmark = pytest.mark.skipif(not Path(CHROMIUM).exists(),
+                                reason="Debian's chromium is not installed (.ci/run installs it)")
+ARGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+        "--disable-dev-shm-usage"]
+
+
+def _free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def voila(tmp_path_factory):
+    port = _free_port()
+    log = tmp_path_factory.mktemp("voila") / "voila.log"
+    fh = open(log, "w")
+    proc = subprocess.Popen([sys.executable, "-m", "voila", "09_dashboard.ipynb",
+                             f"--port={port}", "--no-browser", "--Voila.ip=127.0.0.1",
+                             "--Voila.tornado_settings={'headers': {}}"],
+                            cwd=NOTEBOOKS, stdout=fh, stderr=subprocess.STDOUT)
+    url = f"http://127.0.0.1:{port}/"
+    deadline = time.time() + 90
+    while time.time() < deadline:
+        if proc.poll() is not None:
+            pytest.fail(f"voila exited: {log.read_text()[-2000:]}")
+        try:
+            urllib.request.urlopen(url + "voila/files/probe", timeout=2)
+            break
+        except urllib.error.HTTPError:
+            break                                   # any HTTP answer: the server is up
+        except OSError:
+            time.sleep(0.5)
+    else:
+        proc.kill()
+        pytest.fail(f"voila did not start: {log.read_text()[-2000:]}")
+    yield url
+    proc.terminate()
+    try:
+        proc.wait(10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+    fh.close()
+
+
+def test_dashboard_walks_in_the_browser(voila, tmp_path):
+    from playwright.sync_api import sync_playwright
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, headless=True, args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1400, "height": 2000})
+            page.goto(voila, timeout=120_000)
+            walk = page.get_by_role("button", name="Walk", exact=True)
+            walk.wait_for(timeout=120_000)
+            status = page.locator(".widget-html-content", has_text="steps in").first
+            status.wait_for(timeout=120_000)           # the notebook walked once on load
+            img = page.locator(".widget-output img").first
+            img.wait_for(timeout=60_000)
+            before = img.get_attribute("src")
+            text_before = status.inner_text()
+            # move the 'torso lean' slider by keyboard, then press Walk
+            handle = page.locator(".widget-slider", has_text="torso lean").locator(
+                ".noUi-handle").first
+            handle.focus()
+            for _ in range(3):
+                page.keyboard.press("ArrowRight")
+            walk.click()
+            page.wait_for_function(
+                "([s]) => { const i = document.querySelector('.widget-output img');"
+                " return i && i.getAttribute('src') !== s; }", arg=[before], timeout=120_000)
+            page.wait_for_timeout(500)
+            page.screenshot(path=str(tmp_path / "dashboard.png"), full_page=True)
+            new_status = page.locator(".widget-html-content", has_text="steps in").first
+            assert img.get_attribute("src") != before        # the plot changed
+            assert "c62828" not in new_status.inner_html()      # the status is not an error
+            assert "fell" not in new_status.inner_text()
+            body = page.locator("body").inner_text()
+            assert "Traceback" not in body and "Error:" not in body
+            print("status before:", text_before, "\nstatus after:", new_status.inner_text())
+        finally:
+            browser.close()
