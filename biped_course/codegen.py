@@ -114,6 +114,11 @@ def source_hash():
     return h.hexdigest()[:12]
 
 
+def model_key(dof, coords, convention):
+    """The cache folder name of one model."""
+    return f"dof{dof}_{coords}_{convention}"
+
+
 def cache_root():
     """``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``."""
     root = os.environ.get("BIPED_COURSE_CACHE")

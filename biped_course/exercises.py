@@ -28,6 +28,18 @@ def _array(answer, shape, name):
     return a, None
 
 
+def _scalar(answer, name, kind=float):
+    """(value, None), or (None, False) after telling the student what is wrong."""
+    try:
+        v = kind(answer)
+    except (TypeError, ValueError):
+        kind_name = "a whole number" if kind is int else "a number"
+        return None, _report(False, f"{name} must be {kind_name}, got {answer!r}")
+    if not np.isfinite(v):
+        return None, _report(False, f"{name} must be finite, got {answer!r}")
+    return v, None
+
+
 def _angles_equal(a, b, tol):
     return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))).max() < tol
 
@@ -130,22 +142,20 @@ def check_friction(mu):
     chapter's case does not slip (2.64)."""
     m, q, dq = impact_case()
     r = m.impact(q, dq)
-    try:
-        mu = float(mu)
-    except (TypeError, ValueError):
-        return _report(False, f"mu must be a number, got {mu!r}")
+    mu, bad = _scalar(mu, "mu")
+    if mu is None:
+        return bad
     if abs(mu - r.friction_ratio) < 1e-6:
         return _report(True, f"right: mu > |F_x / F_y| = {r.friction_ratio:.4f}")
     return _report(False, "compare the two components of the impulse F: mu must exceed |Fx/Fy|")
 
 
 # -- chapter 4: Lie derivatives ------------------------------------------------------
-def check_relative_degree(r, system="triple integrator, y = x1"):
+def check_relative_degree(r):
     """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1."""
-    try:
-        r = int(r)
-    except (TypeError, ValueError):
-        return _report(False, f"the relative degree is a whole number, got {r!r}")
+    r, bad = _scalar(r, "r", int)
+    if r is None:
+        return bad
     if r == 3:
         return _report(True, "right: y''' = u is the first derivative that sees u")
     return _report(False, f"differentiate y until u appears: L_g h = 0, L_g L_f h = 0, ... "
@@ -209,10 +219,9 @@ def check_rk4_limit(Ts_max, lam=-100.0):
     """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s)."""
     from .simulate import rk4_max_step
     ref = rk4_max_step(lam)
-    try:
-        Ts_max = float(Ts_max)
-    except (TypeError, ValueError):
-        return _report(False, f"Ts_max must be a number, got {Ts_max!r}")
+    Ts_max, bad = _scalar(Ts_max, "Ts_max")
+    if Ts_max is None:
+        return bad
     if abs(Ts_max - ref) < 1e-3 * ref:
         return _report(True, f"right: |R(lam Ts)| = 1 at lam Ts = {lam * ref:.4f}")
     if abs(Ts_max - 2 / abs(lam)) < 1e-3 * ref:
@@ -224,10 +233,9 @@ def check_step_period(T, gait_name="walk3"):
     """Chapter 6: the converged step period of a gait preset (within 1 ms)."""
     from .gait import walk
     r = walk(gait_name, 30)
-    try:
-        T = float(T)
-    except (TypeError, ValueError):
-        return _report(False, f"T must be a number, got {T!r}")
+    T, bad = _scalar(T, "T")
+    if T is None:
+        return bad
     if abs(T - r.period) < 1e-3:
         return _report(True, f"right: {r.period:.4f} s")
     return _report(False, "walk long enough for the steps to converge, then read the last "
@@ -250,10 +258,9 @@ def check_compass_period(T):
     from .poincare import fixed_point
     from .compass import REFERENCE_FIXED_POINT
     fp = fixed_point(compass_gait(), REFERENCE_FIXED_POINT)
-    try:
-        T = float(T)
-    except (TypeError, ValueError):
-        return _report(False, f"T must be a number, got {T!r}")
+    T, bad = _scalar(T, "T")
+    if T is None:
+        return bad
     if abs(T - fp.period) < 1e-3:
         return _report(True, f"right: {fp.period:.4f} s per step")
     return _report(False, "find the fixed point with poincare.fixed_point and read .period")
@@ -264,10 +271,9 @@ def check_total_mass(M):
     """Chapter 8: RABBIT's total mass."""
     from .presets import RABBIT
     ref = sum(v for k, v in RABBIT["params"].items() if k.startswith("m"))
-    try:
-        M = float(M)
-    except (TypeError, ValueError):
-        return _report(False, f"M must be a number, got {M!r}")
+    M, bad = _scalar(M, "M")
+    if M is None:
+        return bad
     if abs(M - ref) < 1e-9:
         return _report(True, f"right: {ref:g} kg")
     return _report(False, "add m1..m5: two shins, two thighs and the torso")
@@ -278,10 +284,9 @@ def check_knee_clearance(knee_peak):
     the ground during the whole swing (the legs passing each other included)."""
     from .gait import clearance, design_outputs
     from .numeric import numeric_model
-    try:
-        k = float(knee_peak)
-    except (TypeError, ValueError):
-        return _report(False, f"the knee bend must be a number, got {knee_peak!r}")
+    k, bad = _scalar(knee_peak, "knee_peak")
+    if k is None:
+        return bad
     out = design_outputs(5, 0.25, 0.25)
     out.alpha[2] = out.alpha[2] / out.alpha[2].max() * k
     low, _ = clearance(numeric_model(5), out, -np.inf)     # the whole swing, knees bend
@@ -299,3 +304,23 @@ def check_dashboard_walk(dash, steps=10):
     if r.fell or r.n_steps < steps:
         return _report(False, f"the last walk: {r.stop_reason}")
     return _report(True, f"right: {r.n_steps} steps at {r.speed:.2f} m/s")
+
+
+def check_torque_limit(u_limit, gait_name="walk3", steps=10, tol=5.0):
+    """Chapter 9: the smallest torque limit u_max (N m, to within ``tol``) at which the
+    gait still walks ``steps`` steps: it must walk at u_limit and fall at u_limit - tol."""
+    from .gait import build
+    u, bad = _scalar(u_limit, "u_limit")
+    if u is None:
+        return bad
+    if u <= tol:
+        return _report(False, f"at {u:g} N m the motors cannot hold the torso: look higher")
+    w = build(gait_name)
+    q0, dq0 = w.gait["q0"], w.gait["dq0"]
+    walks = lambda lim: w.with_(u_max=lim).walk(steps, q0, dq0).n_steps == steps  # noqa: E731
+    if not walks(u):
+        return _report(False, f"at u_max = {u:g} N m the robot does not walk {steps} steps: "
+                              "raise the limit")
+    if walks(u - tol):
+        return _report(False, f"it still walks at {u - tol:g} N m: the limit is lower")
+    return _report(True, f"right: it walks at {u:g} N m and not at {u - tol:g} N m")

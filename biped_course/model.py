@@ -19,12 +19,8 @@ from .impact import extended_model
 from .kinematics import check_dof
 from .lagrange import check_convention, kinetic_energy_direct, swing_model
 
-PARTS = ("dynamics", "kinematics", "impact")
 _MEMORY = {}
-
-
-def model_key(dof, coords, convention):
-    return f"dof{dof}_{coords}_{convention}"
+model_key = codegen.model_key
 
 
 class SymbolicModel:

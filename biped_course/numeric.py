@@ -18,14 +18,10 @@ from .presets import default_params
 PARTS = ("dynamics", "kinematics", "impact")
 
 
-def _key(dof, coords, convention):
-    return f"dof{dof}_{coords}_{convention}"
-
-
 def ensure_generated(dof, coords, convention, symbolic=None):
     """Load the generated modules of a model from the disk cache, writing them first
     (from ``symbolic``, or a fresh ``derive``) when they are missing."""
-    folder = codegen.cache_dir(_key(dof, coords, convention))
+    folder = codegen.cache_dir(codegen.model_key(dof, coords, convention))
     paths = {p: folder / f"{p}.py" for p in PARTS}
     if not all(f.exists() for f in paths.values()):
         if symbolic is None:
@@ -230,12 +226,9 @@ class NumericModel:
                      + np.sum(self._inertias() * w))
 
     def _inertias(self):
-        out = []
-        for name in self.link_names:
-            i = self.link_names.index(name) + 1
-            key = f"J{i}" if f"J{i}" in self.params else "J1"
-            out.append(self.params[key])
-        return np.array(out)
+        # the thesis convention writes every leg segment with J1
+        return np.array([self.params.get(f"J{i}", self.params["J1"])
+                         for i in range(1, self.dof + 1)])
 
 
 def numeric_model(dof, params=None, coords="shape", convention="physical"):

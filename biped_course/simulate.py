@@ -11,8 +11,10 @@ The fixed-step RK4 path runs a compiled kernel (numba, :mod:`kernel_template`); 
 """
 from __future__ import annotations
 
+import hashlib
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -48,12 +50,10 @@ def rk4_max_step(lam):
 def kernel(model):
     """The compiled closed-loop kernel of a model (written to the disk cache once,
     compiled by numba once per machine)."""
-    key = f"dof{model.dof}_{model.coords}_{model.convention}"
+    key = codegen.model_key(model.dof, model.coords, model.convention)
     folder = codegen.cache_dir(key)
     ensure_generated(model.dof, model.coords, model.convention)
-    from pathlib import Path
     template = (Path(__file__).parent / "kernel_template.py").read_text()
-    import hashlib
     path = folder / f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}.py"
     if not path.exists():
         src = ((folder / "dynamics.py").read_text() + "\n"

@@ -58,14 +58,22 @@ def format_vector(v):
     return "[" + ", ".join(out) + "]"
 
 
-def _show(out, fig):
-    """Draw a matplotlib figure into an Output widget."""
+def _show(out, fig, dpi=90):
+    """Put a matplotlib figure into an Output widget as a PNG.
+
+    The outputs are set directly rather than captured with ``with out: display(...)``:
+    that works the same in JupyterLab, Voila and a notebook executed by nbclient (where
+    captured output inside a cell makes the executor wait for its iopub timeout)."""
+    import base64
+    import io
+
     import matplotlib.pyplot as plt
-    from IPython.display import display
-    out.clear_output(wait=True)
-    with out:
-        display(fig)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
     plt.close(fig)
+    data = {"image/png": base64.b64encode(buf.getvalue()).decode("ascii"),
+            "text/plain": f"<figure {fig.get_label() or ''}>"}
+    out.outputs = ({"output_type": "display_data", "data": data, "metadata": {}},)
 
 
 # ---------------------------------------------------------------------------
@@ -226,6 +234,9 @@ class Dashboard:
                                   description="u_max [N m]", continuous_update=False,
                                   tooltip="0: no saturation")
         self.drop = W.BoundedIntText(value=10, min=1, max=200, description="Drop", layout=lay)
+        for s in (self.mass_scale, self.leg_scale, self.torso, self.step_angle, self.zmax,
+                  self.vmax, self.umax, self.rtol, self.atol):
+            s.style = {"description_width": "110px"}
         # buttons
         B = lambda d, **kw: W.Button(description=d, layout=W.Layout(width="110px"), **kw)  # noqa: E731
         self.walk_button = B("Walk", button_style="primary")
@@ -378,7 +389,7 @@ class Dashboard:
         if len(r.t):
             self.show_gait()
         else:
-            self.view.clear_output()
+            self.view.outputs = ()
         self._say(f"{r.n_steps} steps in {r.t_final:.2f} s, {r.speed:.2f} m/s "
                   f"(computed in {r.wall_s:.2f} s): {r.stop_reason}", ok=ok)
         return r
@@ -390,8 +401,6 @@ class Dashboard:
 
     def play(self):
         """Play: the animation, every Drop-th sample, as an embedded player (<= 5 MB)."""
-        from IPython.display import HTML, display
-
         from .plots import animate
         r = self._need_result()
         drop = self.drop.value
@@ -401,15 +410,14 @@ class Dashboard:
                 break
             drop *= 2
         self.anim_html = html
-        self.anim.clear_output(wait=True)
-        with self.anim:
-            display(HTML(html))
+        self.anim.outputs = ({"output_type": "display_data", "metadata": {},
+                              "data": {"text/html": html, "text/plain": "<animation>"}},)
         if drop != self.drop.value:
             self._say(f"animation thinned to every {drop}th sample to stay under 5 MB")
 
     def stop(self):
         """Stop: remove the animation, leaving the static figure."""
-        self.anim.clear_output()
+        self.anim.outputs = ()
         self.anim_html = ""
 
     def show_figs(self):
@@ -459,7 +467,7 @@ class Dashboard:
 
     def reset_view(self):
         for o in (self.view, self.plots, self.anim):
-            o.clear_output()
+            o.outputs = ()
         self.figures.clear()
         self.anim_html = ""
         self._say("view reset")

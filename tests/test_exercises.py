@@ -28,6 +28,8 @@ from biped_course import lqr
     lambda: ex.check_compass_period(0.5),
     lambda: ex.check_total_mass(20),
     lambda: ex.check_knee_clearance(0.0),
+    lambda: ex.check_torque_limit(80.0),
+    lambda: ex.check_torque_limit(3.0),
 ])
 def test_wrong_answers_are_refused_with_a_reason(call, capsys):
     assert call() is False
