@@ -40,6 +40,14 @@ def _scalar(answer, name, kind=float):
     return v, None
 
 
+def _check_scalar(answer, name, ref, tol, right, wrong):
+    """Compare a number with the reference; ``right``/``wrong`` are the messages."""
+    v, bad = _scalar(answer, name)
+    if v is None:
+        return bad
+    return _report(True, right) if abs(v - ref) < tol else _report(False, wrong)
+
+
 def _angles_equal(a, b, tol):
     return np.abs(np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))).max() < tol
 
@@ -142,12 +150,9 @@ def check_friction(mu):
     chapter's case does not slip (2.64)."""
     m, q, dq = impact_case()
     r = m.impact(q, dq)
-    mu, bad = _scalar(mu, "mu")
-    if mu is None:
-        return bad
-    if abs(mu - r.friction_ratio) < 1e-6:
-        return _report(True, f"right: mu > |F_x / F_y| = {r.friction_ratio:.4f}")
-    return _report(False, "compare the two components of the impulse F: mu must exceed |Fx/Fy|")
+    return _check_scalar(mu, "mu", r.friction_ratio, 1e-6,
+                         f"right: mu > |F_x / F_y| = {r.friction_ratio:.4f}",
+                         "compare the two components of the impulse F: mu must exceed |Fx/Fy|")
 
 
 # -- chapter 4: Lie derivatives ------------------------------------------------------
@@ -233,13 +238,9 @@ def check_step_period(T, gait_name="walk3"):
     """Chapter 6: the converged step period of a gait preset (within 1 ms)."""
     from .gait import walk
     r = walk(gait_name, 30)
-    T, bad = _scalar(T, "T")
-    if T is None:
-        return bad
-    if abs(T - r.period) < 1e-3:
-        return _report(True, f"right: {r.period:.4f} s")
-    return _report(False, "walk long enough for the steps to converge, then read the last "
-                          "step time (result.step_times[-1])")
+    return _check_scalar(T, "T", r.period, 1e-3, f"right: {r.period:.4f} s",
+                         "walk long enough for the steps to converge, then read the last "
+                         "step time (result.step_times[-1])")
 
 
 # -- chapter 7: Poincare ----------------------------------------------------------------
@@ -254,16 +255,11 @@ def check_stability(eigenvalues, stable):
 
 def check_compass_period(T):
     """Chapter 7: the step time of the passive compass gait (Goswami et al. 1998)."""
-    from .compass import compass_gait
+    from .compass import REFERENCE_FIXED_POINT, compass_gait
     from .poincare import fixed_point
-    from .compass import REFERENCE_FIXED_POINT
     fp = fixed_point(compass_gait(), REFERENCE_FIXED_POINT)
-    T, bad = _scalar(T, "T")
-    if T is None:
-        return bad
-    if abs(T - fp.period) < 1e-3:
-        return _report(True, f"right: {fp.period:.4f} s per step")
-    return _report(False, "find the fixed point with poincare.fixed_point and read .period")
+    return _check_scalar(T, "T", fp.period, 1e-3, f"right: {fp.period:.4f} s per step",
+                         "find the fixed point with poincare.fixed_point and read .period")
 
 
 # -- chapter 8: five links -------------------------------------------------------------
@@ -271,12 +267,8 @@ def check_total_mass(M):
     """Chapter 8: RABBIT's total mass."""
     from .presets import RABBIT
     ref = sum(v for k, v in RABBIT["params"].items() if k.startswith("m"))
-    M, bad = _scalar(M, "M")
-    if M is None:
-        return bad
-    if abs(M - ref) < 1e-9:
-        return _report(True, f"right: {ref:g} kg")
-    return _report(False, "add m1..m5: two shins, two thighs and the torso")
+    return _check_scalar(M, "M", ref, 1e-9, f"right: {ref:g} kg",
+                         "add m1..m5: two shins, two thighs and the torso")
 
 
 def check_knee_clearance(knee_peak):
