@@ -151,12 +151,16 @@ class HybridSystem:
             te, xe = sol.t[-1], sol.y[:, -1]
             break
         grid = t0 + np.arange(0.0, te - t0 + 1e-12, Ts)
-        xs = np.empty((len(grid), len(x0)))
+        xs = np.full((len(grid), len(x0)), np.nan)
         for seg in segments:
             lo, hi = seg.t[0], seg.t[-1]
             mask = (grid >= lo - 1e-12) & (grid <= hi + 1e-12)
             if mask.any():
                 xs[mask] = seg.sol(grid[mask]).T
+        # a sample inside the 1e-7 s step past a rejected crossing: the nearest segment
+        for k in np.flatnonzero(np.isnan(xs[:, 0])):
+            seg = min(segments, key=lambda sg: min(abs(grid[k] - sg.t[0]), abs(grid[k] - sg.t[-1])))
+            xs[k] = seg.sol(grid[k])
         return Phase(grid, xs, status, float(te), np.asarray(xe, float))
 
     # -- many phases ---------------------------------------------------------

@@ -105,7 +105,9 @@ def strobe(res, every=0.05, ax=None, cog=True):
     centre-of-gravity trajectory.  Returns the axes."""
     ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(10, 3))[1]
     P = res.points
-    step = max(1, int(round(every / max(np.diff(res.t[:2])[0] if len(res.t) > 1 else 1, 1e-9))))
+    d = np.diff(res.t)
+    dt = d[d > 0].min() if np.any(d > 0) else 1.0       # a zero-length step has no dt
+    step = max(1, int(round(every / dt)))
     segs = _segments(res.walker.model)
     for k in range(0, len(res.t), step):
         for _, (a, b), role in segs:
