@@ -172,8 +172,11 @@ def state_cut(res, i, ax=None):
     """State-space cut (fig. 3.10, 3.12, 3.14): q_i against dq_i over the walk, with the
     post-impact points marked.  Returns the axes."""
     ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4))[1]
-    ax.plot(res.q[:, i], res.dq[:, i], lw=1, label="trajectory")
     starts = np.r_[0, np.flatnonzero(np.diff(res.step)) + 1]
+    # break the line at impacts: the jump is the relabelling, not a motion
+    x = np.insert(res.q[:, i], starts[1:], np.nan)
+    v = np.insert(res.dq[:, i], starts[1:], np.nan)
+    ax.plot(x, v, lw=1, label="trajectory")
     ax.plot(res.q[starts, i], res.dq[starts, i], "o", ms=4, color="C3", label="after impact")
     ax.set_xlabel(f"q{i + 1} [rad]")
     ax.set_ylabel(f"dq{i + 1} [rad/s]")
