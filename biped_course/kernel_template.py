@@ -67,8 +67,8 @@ def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
     [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end]."""
     n = q.shape[0]
     m = B.shape[1]
-    Dm = D(q, p)
-    hv = h(q, dq, p)
+    Dm = D(q, p)          # noqa: F821  (D, h, positions: the generated code above)
+    hv = h(q, dq, p)      # noqa: F821
     rhs = np.empty((n, m + 1))
     rhs[:, :m] = B
     rhs[:, m] = hv
@@ -137,7 +137,7 @@ def rk4_step(x, dt, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
 @jit
 def foot_state(x, p, sw):
     n = x.shape[0] // 2
-    P = positions(x[:n], p)
+    P = positions(x[:n], p)   # noqa: F821
     return P[sw, 0], P[sw, 1], P
 
 

@@ -390,7 +390,6 @@ class Walker:
                     stop = f"step {k0 + k + 1}: {exc}"
                     break
             ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol, atol)
-            m = self.outputs.m
             chunks.append((ph.t + t0, ph.x, CO, np.full(len(ph.t), k0 + k),
                            np.full(len(ph.t), x_st)))
             step = Step(k0 + k, t0, ph.t_event, ph.status)

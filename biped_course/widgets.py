@@ -337,7 +337,7 @@ class Dashboard:
 
     def walker(self):
         """The Walker the current settings describe."""
-        from .gait import build, design_outputs, on_constraints, outputs_to_data, post_impact_pose
+        from .gait import build, design_outputs, outputs_to_data
         from .presets import PRESETS
         g = dict(self._gait)
         params = dict(PRESETS[g["params"]]["params"])

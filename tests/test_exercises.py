@@ -3,7 +3,6 @@ notebooks run the right answers through nbmake too)."""
 import numpy as np
 import pytest
 
-import biped_course as bc
 from biped_course import exercises as ex
 from biped_course import lqr
 

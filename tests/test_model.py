@@ -359,7 +359,7 @@ def test_generated_modules_are_standalone(tmp_path, rng):
     num = sym.numeric()
     q, dq = rng.normal(size=5), rng.normal(size=5)
     code = ("import sys, json, importlib.util\n"
-            f"sys.path = [p for p in sys.path if 'biped_course' not in p]\n"
+            "sys.path = [p for p in sys.path if 'biped_course' not in p]\n"
             "spec = importlib.util.spec_from_file_location('dyn', sys.argv[1])\n"
             "dyn = importlib.util.module_from_spec(spec); spec.loader.exec_module(dyn)\n"
             "p = [json.loads(sys.argv[2])[k] for k in dyn.PARAM_NAMES]\n"

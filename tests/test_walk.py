@@ -9,7 +9,7 @@ import pytest
 import biped_course as bc
 from biped_course import compass, gait, poincare
 from biped_course.hybrid import HybridSystem
-from biped_course.simulate import Walker, rk4_amplification, rk4_max_step
+from biped_course.simulate import rk4_amplification, rk4_max_step
 
 
 # ---------------------------------------------------------------------------
