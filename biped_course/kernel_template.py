@@ -142,13 +142,17 @@ def foot_state(x, p, sw):
 
 
 @jit
-def check_fall(P, sw, hip, fall_height, tol):
-    """-1 when standing, else the index of the point that fell (hip: too low)."""
+def check_fall(P, sw, hip, fall_height, tol, x_dead):
+    """-1 when standing, else the index of the point that fell: a point under the
+    ground, the hip too low, or the swing foot through the ground ahead of the dead
+    zone."""
     for i in range(1, P.shape[0]):
         if i != sw and P[i, 1] < -tol:
             return i
     if P[hip, 1] < fall_height:
         return hip
+    if P[sw, 0] > x_dead and P[sw, 1] < -tol:
+        return sw
     return -1
 
 
@@ -202,9 +206,7 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
         x = x_new
         t += Ts
         ys = ys_n
-        fell = check_fall(P, sw, hip, fall_height, tol)
-        if fell < 0 and xs_n > x_dead and ys_n < -tol:
-            fell = sw                                  # the foot went through the ground
+        fell = check_fall(P, sw, hip, fall_height, tol, x_dead)
         if fell >= 0:
             return k, FALL, t, x, fell
         if t > t_max or k >= kmax:

@@ -47,6 +47,7 @@ class SymbolicModel:
         self.Ep = sw["Ep"]
         self.structure = sw["structure"]
         self._h_fast, self._D_fast = sw["h_fast"], sw["D_fast"]
+        self.link_symbols = sw["link_symbols"]     # (l, m, J, c) per link
         self.Ek = kinetic_energy_direct(self.chain, sw["pg"], sw["link_symbols"],
                                         convention, self.q, self.dq)
         self.p, self.pg = sw["p"], sw["pg"]
@@ -83,12 +84,8 @@ class SymbolicModel:
     @property
     def cog(self):
         """Centre of gravity (3.3): sum m_i p_gi / sum m_i."""
-        ms = [self._link_mass(lk) for lk in self.chain.links]
+        ms = [s[1] for s in self.link_symbols]
         return sum((m * pg for m, pg in zip(ms, self.pg)), sp.zeros(2, 1)) / sum(ms)
-
-    def _link_mass(self, lk):
-        i = 1 if (self.convention == "thesis" and lk.role != "torso") else lk.index
-        return self.params[f"m{i}"]
 
     def subs_params(self, expr, values):
         """Substitute numeric parameter values (a dict name -> number)."""
@@ -118,7 +115,8 @@ class SymbolicModel:
         pos = sp.Matrix([[pi[0], pi[1]] for pi in self.p])
         com = sp.Matrix([[pg[0], pg[1]] for pg in self.pg])
         cvel = sp.Matrix([[v[0], v[1]] for v in vel])
-        masses = [self._link_mass(lk) for lk in self.chain.links]
+        masses = [sym[1] for sym in self.link_symbols]
+        inertias = [sym[2] for sym in self.link_symbols]
         dyn = [
             fs("D", [aq, ap], [mo(self._D_fast)],
                "Mass matrix D(q) (2.30), (2.36)-(2.41), as A' M(psi) A + D0.", cse),
@@ -130,6 +128,7 @@ class SymbolicModel:
             fs("energy", [aq, adq, ap], [((), [self.Ek]), ((), [self.Ep])],
                "(Ek, Ep) (2.3)-(2.6).", cse),
             fs("masses", [ap], [((n,), masses)], "Link masses.", cse),
+            fs("inertias", [ap], [((n,), inertias)], "Link moments of inertia J_i.", cse),
         ]
         kin = [
             fs("positions", [aq, ap], [mo(pos)], "Endpoints p_0..p_n, one row each (2.22)-(2.24).", cse),

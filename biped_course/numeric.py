@@ -131,6 +131,7 @@ class NumericModel:
         self.hip = self.kin.HIP
         self.swing_foot_index = self.kin.SWING_FOOT
         self.masses = d.masses(self.p)
+        self.inertias = d.inertias(self.p)
         self.total_mass = float(self.masses.sum())
 
     def with_params(self, **changes):
@@ -223,12 +224,7 @@ class NumericModel:
         v = self.kin.com_velocity(q, dq, self.p) + np.asarray(base_velocity, float)
         w = -self.kin.omega(q, dq)              # omega is clockwise positive
         return float(np.sum(self.masses * (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0]))
-                     + np.sum(self._inertias() * w))
-
-    def _inertias(self):
-        # the thesis convention writes every leg segment with J1
-        return np.array([self.params.get(f"J{i}", self.params["J1"])
-                         for i in range(1, self.dof + 1)])
+                     + np.sum(self.inertias * w))
 
 
 def numeric_model(dof, params=None, coords="shape", convention="physical"):

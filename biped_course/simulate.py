@@ -299,12 +299,8 @@ class Walker:
 
     def _fall_point(self, x):
         P = self.model.kin.positions(x[:self.model.dof], self.model.p)
-        pt = int(self.kern.check_fall(P, self.model.swing_foot_index, self.model.hip,
-                                      self.fall_height, self.ground_tol))
-        sw = self.model.swing_foot_index
-        if pt < 0 and P[sw, 0] > self.x_dead and P[sw, 1] < -self.ground_tol:
-            pt = sw
-        return pt
+        return int(self.kern.check_fall(P, self.model.swing_foot_index, self.model.hip,
+                                        self.fall_height, self.ground_tol, self.x_dead))
 
     def hybrid_system(self):
         """This walker as a generic HybridSystem (for poincare and solve_ivp)."""

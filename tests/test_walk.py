@@ -168,6 +168,22 @@ def test_walk_can_be_continued(walk3):
     np.testing.assert_allclose(rest.points[-1], full.points[-1], atol=1e-12)
 
 
+@pytest.mark.parametrize("name", ["walk3", "rabbit5", "thesis3"])
+def test_kernel_flow_equals_the_controller(name, rng):
+    """The compiled kernel (numba cannot call Python) restates control.Controller and
+    outputs.bezier: both must give the same closed loop, torques and outputs."""
+    w = gait.build(name)
+    f = w.controller.closed_loop()
+    x0 = np.r_[w.gait["q0"], w.gait["dq0"]]
+    m = w.outputs.m
+    for _ in range(5):
+        x = x0 + rng.normal(scale=0.05, size=len(x0))
+        out = np.empty(4 * m + 1)
+        np.testing.assert_allclose(w.flow(0.0, x, out), f(0.0, x), rtol=1e-10, atol=1e-10)
+        M, u, y, dy = w.controller.torques(x[:w.model.dof], x[w.model.dof:])
+        np.testing.assert_allclose(out[:4 * m], np.r_[M, u, y, dy], rtol=1e-10, atol=1e-10)
+
+
 def test_pure_python_fallback_walks_the_same(walk3):
     """Without numba the kernel runs as plain Python and gives the same walk."""
     import os
