@@ -33,8 +33,8 @@ def _entry(name, seconds, baseline, baseline_seconds, note=""):
 def bench_derive_dof5():
     """Deriving dof 5, swing and impact, against LagrangesMethod (swing only) on the
     same DH chain."""
-    from .model import SymbolicModel
-    from .reference import lagranges_method_model
+    from .model.symbolic import SymbolicModel
+    from .model.reference import lagranges_method_model
     ours = _best(lambda: SymbolicModel(5, "relative", "physical"), repeat=2)
     base = _best(lambda: lagranges_method_model(5), repeat=2)
     return _entry("derive_dof5", ours, "LagrangesMethod", base,
@@ -44,7 +44,7 @@ def bench_derive_dof5():
 def bench_derive_cached_dof5():
     """A fresh process getting the compiled dof-5 model from the disk cache (imports
     aside), against deriving and generating it with an empty cache."""
-    from .numeric import numeric_model
+    from .model.loader import numeric_model
     numeric_model(5)                          # the cache is filled
     code = ("import time, numpy, biped_course as bc\n"
             "t = time.perf_counter(); bc.numeric_model(5); print(time.perf_counter() - t)\n")
@@ -65,7 +65,7 @@ def bench_rhs_dof5(n_states=200):
     import numpy as np
     import sympy as sp
 
-    from .model import derive
+    from .model.symbolic import derive
     sym = derive(5)
     num = sym.numeric()
     rng = np.random.default_rng(0)
@@ -126,7 +126,7 @@ def naive_walk(walker, steps, q0, dq0, Ts=1e-3, tstep=2.0):
     import numpy as np
     import sympy as sp
 
-    from .model import derive
+    from .model.symbolic import derive
     mdl = walker.model
     sym = derive(mdl.dof, convention=mdl.convention, coords=mdl.coords)
     args = [list(sym.q), list(sym.dq), list(sym.params.values())]
@@ -201,7 +201,7 @@ def bench_rk4_dof3(steps=10):
     same steps through the compiled kernel alone."""
     import numpy as np
 
-    from . import kernel_template
+    from .sim import kernel_template
     from .gait import build
     w = build("walk3")
     q0, dq0 = w.gait["q0"], w.gait["dq0"]

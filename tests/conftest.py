@@ -12,7 +12,7 @@ def rng():
 
 def random_params(rng, dof, convention="physical"):
     """A random but valid parameter set."""
-    from biped_course.lagrange import parameter_symbols
+    from biped_course.model.lagrange import parameter_symbols
     out = {}
     for name in parameter_symbols(dof, convention):
         out[name] = rng.uniform(0.3, 2.0)

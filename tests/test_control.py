@@ -9,10 +9,10 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 import biped_course as bc
-from biped_course import lie, lqr
-from biped_course.control import Controller, SingularDecouplingError, linearity_check, pose_on_outputs
-from biped_course.design import design
-from biped_course.outputs import VirtualConstraints, bezier, bezier_outputs, thesis_outputs
+from biped_course.control import lie, lqr
+from biped_course.control.controller import Controller, SingularDecouplingError, linearity_check, pose_on_outputs
+from biped_course.control.design import design
+from biped_course.control.outputs import VirtualConstraints, bezier, bezier_outputs, thesis_outputs
 
 
 # ---------------------------------------------------------------------------

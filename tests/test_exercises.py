@@ -3,8 +3,8 @@ notebooks run the right answers through nbmake too)."""
 import numpy as np
 import pytest
 
-from biped_course import exercises as ex
-from biped_course import lqr
+from biped_course.course import exercises as ex
+from biped_course.control import lqr
 
 
 @pytest.mark.parametrize("call", [

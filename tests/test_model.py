@@ -8,7 +8,7 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 import biped_course as bc
-from biped_course.kinematics import conversion, dh_chain, relabelling
+from biped_course.model.kinematics import conversion, dh_chain, relabelling
 from conftest import random_params
 
 MODELS = [(3, "thesis", "shape"), (3, "physical", "shape"), (5, "physical", "shape"),
@@ -237,7 +237,7 @@ def test_dh_chain_gives_the_relative_positions(rng):
 @pytest.mark.parametrize("dof", [3, 5])
 def test_against_lagranges_method(dof, rng):
     """An independent derivation (sympy.physics.mechanics) in DH coordinates."""
-    from biped_course.reference import lagranges_method_model
+    from biped_course.model.reference import lagranges_method_model
     q, dq, P, M, F = lagranges_method_model(dof)
     params = random_params(rng, dof)
     num = bc.derive(dof, coords="relative").numeric(params)
@@ -352,8 +352,9 @@ def test_fresh_process_loads_from_disk_without_sympy(tmp_path):
 
 
 def test_generated_modules_are_standalone(tmp_path, rng):
+    from biped_course.control.outputs import thesis_outputs
     sym = bc.derive(5)
-    files = sym.generate(tmp_path)
+    files = sym.generate(tmp_path, outputs=thesis_outputs(5))
     assert {f.name for f in files} == {"dynamics.py", "kinematics.py", "impact.py",
                                        "outputs.py", "model.tex"}
     num = sym.numeric()
@@ -372,9 +373,9 @@ def test_generated_modules_are_standalone(tmp_path, rng):
     assert out.returncode == 0, out.stderr
     np.testing.assert_allclose(json.loads(out.stdout), num.h(q, dq), rtol=1e-14)
     # the outputs module gives the controller's Lie derivatives
-    from biped_course.codegen import load_module
-    from biped_course.control import Controller
-    from biped_course.outputs import thesis_outputs
+    from biped_course.model.codegen import load_module
+    from biped_course.control.controller import Controller
+    from biped_course.control.outputs import thesis_outputs
     outm = load_module(tmp_path / "outputs.py", "gen_outputs_test")
     lie = outm.lie(q, dq, num.D(q), num.h(q, dq), num.B)
     ref = Controller(num, thesis_outputs(5), np.zeros((4, 8))).lie(q, dq)

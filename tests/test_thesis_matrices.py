@@ -155,7 +155,7 @@ def test_shape_endpoints_printed(m):                                            
 
 def test_literal_lagrange_route_agrees(m):
     """(2.28)-(2.33) done literally give the same D, C, G as derive()."""
-    from biped_course.lagrange import lagrange_equations
+    from biped_course.model.lagrange import lagrange_equations
     M = sp.symbols("M2 M3")
     A = M[0] * m.q[1] + M[1] * m.q[2]                                                      # (2.14)
     out = lagrange_equations(m.Ek, m.Ep, m.q, m.dq, A=A, M=M)

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 import biped_course as bc
-from biped_course import compass, gait, poincare
-from biped_course.hybrid import HybridSystem
-from biped_course.simulate import rk4_amplification, rk4_max_step
+from biped_course import gait
+from biped_course.sim import compass, poincare
+from biped_course.sim.hybrid import HybridSystem
+from biped_course.sim.walker import rk4_amplification, rk4_max_step
 
 
 # ---------------------------------------------------------------------------
@@ -90,7 +91,7 @@ def rabbit():
     (5, [0.0, 3.1, 3.3, 0.4, 0.05, 0.3, -0.2, 0.4, -0.3, 0.1], 0.5)])
 def test_rk4_energy_conserved_in_unforced_swing(dof, x0, T):
     """The simulator's RK4 at Ts = 1 ms conserves energy in a passive swing."""
-    from biped_course.hybrid import rk4_step
+    from biped_course.sim.hybrid import rk4_step
     m = bc.numeric_model(dof)
     n = dof
     f = lambda t, x: np.concatenate([x[n:], m.accel(x[:n], x[n:])])  # noqa: E731
@@ -257,7 +258,7 @@ def test_thesis_settings_reported_honestly():
 
 
 def test_find_gait_reproduces_the_preset():
-    rows = gait.find_gait(3, torsos=[0.2])
+    rows = gait.find_gait("walk3", values=[0.2])
     assert rows[0]["walked"] == 20 and rows[0]["clearance"] > -1e-9
     w = gait.build("walk3")
     r = w.walk(20, w.gait["q0"], w.gait["dq0"])

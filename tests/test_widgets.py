@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-from biped_course.widgets import (CoordinatesPanel, Dashboard, LQRPanel, format_vector,  # noqa: E402
+from biped_course.course.widgets import (CoordinatesPanel, Dashboard, LQRPanel, format_vector,  # noqa: E402
                                   parse_vector)
 
 
@@ -37,7 +37,7 @@ def test_dashboard_walk_and_views(tmp_path):
         return next(ln for ln in ax.lines if ln.get_label() == "centre of gravity").get_xdata()
     x_before = cog_line().copy()
     # a slider walks again (on release) and changes the plotted walk
-    d.torso.value = 0.25
+    d.design_sliders["torso"].value = 0.25
     assert d.result.n_steps == 4
     x_after = cog_line()
     assert len(x_after) != len(x_before) or not np.allclose(x_after, x_before)
@@ -90,7 +90,7 @@ def test_dashboard_dof5_takes_relative_coordinates():
 def test_coordinates_panel_converts():
     p = CoordinatesPanel()
     p.sliders[3].value = 0.7
-    from biped_course.kinematics import shape2rel
+    from biped_course.model.kinematics import shape2rel
     np.testing.assert_allclose(p.q_rel, shape2rel(p.q_shape))
     left, right = p.figures["poses"].axes
     # the two stick figures draw the same robot

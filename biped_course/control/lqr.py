@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import solve_continuous_are
 
+from ..errors import DesignError
+
 #: (2.133): z = [y1, y1', y2, y2'] with y1 the torso and y2 the swing leg
 THESIS_ZMAX = [0.1, 1.0, 0.1, 1.0]
 THESIS_VMAX = [20.0, 20.0]
@@ -32,7 +34,7 @@ def weights(z_max, v_max):
     z_max, v_max = np.asarray(z_max, float), np.asarray(v_max, float)
     for name, v in (("z_max", z_max), ("v_max", v_max)):
         if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
-            raise ValueError(f"{name} = {v.tolist()}: every bound must be a positive number")
+            raise DesignError(f"{name} = {v.tolist()}: every bound must be a positive number")
     return np.diag(1 / z_max ** 2), np.diag(1 / v_max ** 2)
 
 
@@ -58,11 +60,11 @@ def lqr(A, B, Q, R, N=None):
     A, B, Q, R = (np.asarray(M, float) for M in (A, B, Q, R))
     n, m = B.shape
     if A.shape != (n, n) or Q.shape != (n, n) or R.shape != (m, m):
-        raise ValueError(f"shapes do not fit: A {A.shape}, B {B.shape}, Q {Q.shape}, "
+        raise DesignError(f"shapes do not fit: A {A.shape}, B {B.shape}, Q {Q.shape}, "
                          f"R {R.shape}")
     N = np.zeros((n, m)) if N is None else np.asarray(N, float)
     if N.shape != (n, m):
-        raise ValueError(f"N has shape {N.shape}, expected {(n, m)}")
+        raise DesignError(f"N has shape {N.shape}, expected {(n, m)}")
     P = solve_continuous_are(A, B, Q, R, s=N)
     K = np.linalg.solve(R, B.T @ P + N.T)
     poles = np.linalg.eigvals(A - B @ K)
@@ -79,10 +81,10 @@ def design(r, z_max, v_max, N=None):
     """LQR for the linear replacement of outputs with relative degrees r."""
     Az, Bz, _, _ = linear_replacement_numeric(r)
     if len(z_max) != Az.shape[0]:
-        raise ValueError(f"z_max has {len(z_max)} entries; the linear replacement has "
+        raise DesignError(f"z_max has {len(z_max)} entries; the linear replacement has "
                          f"{Az.shape[0]} states")
     if len(v_max) != Bz.shape[1]:
-        raise ValueError(f"v_max has {len(v_max)} entries; there are {Bz.shape[1]} inputs")
+        raise DesignError(f"v_max has {len(v_max)} entries; there are {Bz.shape[1]} inputs")
     Q, R = weights(z_max, v_max)
     return lqr(Az, Bz, Q, R, N)
 

@@ -98,19 +98,13 @@ def module_source(title, meta, functions, constants=None, what="codegen"):
 # ---------------------------------------------------------------------------
 # disk cache
 # ---------------------------------------------------------------------------
-_SOURCES = ("kinematics.py", "lagrange.py", "impact.py", "codegen.py", "model.py",
-            "outputs.py")
-
-
 def source_hash():
-    """Hash of the derivation code: a cache entry is valid only for the code that
-    wrote it."""
+    """Hash of the derivation code: every module of :mod:`biped_course.model`, so a
+    cache entry is valid only for the code that wrote it (no hand-kept file list)."""
     h = hashlib.sha1()
-    here = Path(__file__).parent
-    for s in _SOURCES:
-        f = here / s
-        if f.exists():
-            h.update(f.read_bytes())
+    for f in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(f.name.encode())
+        h.update(f.read_bytes())
     return h.hexdigest()[:12]
 
 
@@ -130,12 +124,34 @@ def cache_dir(key):
     return d
 
 
-def write_atomic(path, text):
+def write_atomic(path, data):
+    """Write ``data`` (str or bytes) to ``path`` through a temporary file and a rename,
+    so a reader never sees half a file; the temporary file is removed on failure."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + f".{os.getpid()}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    try:
+        if isinstance(data, bytes):
+            tmp.write_bytes(data)
+        else:
+            tmp.write_text(data)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def cached_modules(key, parts, make_sources):
+    """The generated modules ``parts`` of cache entry ``key``, loaded from the disk
+    cache; when one is missing, ``make_sources()`` (a dict part -> source) writes them
+    first.  Returns a dict part -> module."""
+    folder = cache_dir(key)
+    paths = {p: folder / f"{p}.py" for p in parts}
+    if not all(f.exists() for f in paths.values()):
+        for part, src in make_sources().items():
+            if part in paths:
+                write_atomic(paths[part], src)
+    return {p: load_module(f, f"biped_course_gen.{folder.parent.name}.{folder.name}.{p}")
+            for p, f in paths.items()}
 
 
 def load_module(path, name=None):

@@ -7,24 +7,14 @@ from __future__ import annotations
 
 import numpy as np
 
-
-class SingularDecouplingError(ValueError):
-    """The decoupling matrix L_g L_f h is singular: IO linearization fails (2.107)."""
-
-    def __init__(self, q, dq, cond, t=None):
-        self.q, self.dq, self.cond, self.t = np.asarray(q), np.asarray(dq), cond, t
-        when = "" if t is None else f" at t = {t:.4f} s"
-        super().__init__(
-            f"the decoupling matrix L_g L_f h is singular{when} (condition number "
-            f"{cond:.3g}) at q = {np.round(self.q, 4).tolist()}: the outputs cannot be "
-            "linearized there (2.107)")
+from ..errors import DesignError, SingularDecouplingError  # noqa: F401  (re-exported)
 
 
 class Controller:
     """u = (L_g L_f h)^-1 (v - L_f^2 h), v = -K z (2.107), (2.123), then saturation.
 
-    ``model``: a :class:`NumericModel`; ``outputs``: a
-    :class:`~biped_course.outputs.VirtualConstraints`; ``K``: the LQR gain over
+    ``model``: a :class:`~biped_course.model.numeric.NumericModel`; ``outputs``: a
+    :class:`~biped_course.control.outputs.OutputFamily`; ``K``: the LQR gain over
     z = [y1, y1', y2, y2', ...] (2.121); ``u_max``: torque limit (scalar or per input;
     None for no saturation); ``cond_max``: the condition number of the decoupling
     matrix above which it counts as singular."""
@@ -34,17 +24,17 @@ class Controller:
         self.K = np.atleast_2d(np.asarray(K, float))
         m = outputs.m
         if m != model.n_inputs:
-            raise ValueError(f"{m} outputs for {model.n_inputs} inputs: IO linearization "
+            raise DesignError(f"{m} outputs for {model.n_inputs} inputs: IO linearization "
                              "needs as many outputs as inputs")
         if outputs.n != model.dof:
-            raise ValueError(f"outputs are written for dof {outputs.n}, the model has "
+            raise DesignError(f"outputs are written for dof {outputs.n}, the model has "
                              f"dof {model.dof}")
         if self.K.shape != (m, 2 * m):
-            raise ValueError(f"K has shape {self.K.shape}, expected {(m, 2 * m)}")
+            raise DesignError(f"K has shape {self.K.shape}, expected {(m, 2 * m)}")
         if u_max is not None:
             u_max = np.broadcast_to(np.asarray(u_max, float), (m,)).copy()
             if np.any(u_max <= 0):
-                raise ValueError(f"u_max = {u_max.tolist()}: torque limits must be positive")
+                raise DesignError(f"u_max = {u_max.tolist()}: torque limits must be positive")
         self.u_max = u_max
         self.cond_max = cond_max
         self._B = model.B

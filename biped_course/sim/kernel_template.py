@@ -5,7 +5,7 @@ dynamics and kinematics code (``D``, ``h``, ``positions``) to form that model's
 ``kernel.py`` in the disk cache, where numba compiles it (``cache=True``: once per
 machine).  Without numba (or with BIPED_COURSE_NO_NUMBA=1) the same code runs as
 plain Python, slower but identical.
-Status codes are those of :data:`biped_course.simulate.STATUS`.
+Status codes are those of :data:`biped_course.sim.kernel.STATUS`.
 """
 import math
 import os

@@ -2,9 +2,8 @@
 
 ``HybridSystem(flow, guard, reset)``: the state flows by ``flow(t, x)`` until
 ``guard(t, x)`` crosses zero going down, then jumps to ``reset(x)``.  Nothing here knows
-about bipeds: the compass gait (:mod:`biped_course.compass`) and the bipeds of
-:mod:`biped_course.simulate` are both built this way, and :mod:`biped_course.poincare`
-works on any of them.
+about bipeds: the compass gait (:mod:`.compass`) and the bipeds of :mod:`.walker`
+are both built this way, and :mod:`.poincare` works on any of them.
 
 Integrators: fixed-step RK4 (the thesis's default, Ts = 1 ms), the impact located by
 bisection on the last step; or any of scipy's ``solve_ivp`` methods with rtol/atol and
@@ -17,7 +16,34 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from ..errors import NoImpactError, SimulationError
+
+#: scipy's ``solve_ivp`` methods; every integrator choice is ``METHODS``
 IVP_METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+#: fixed-step RK4 (the thesis's default) and the ``solve_ivp`` methods
+METHODS = ("rk4", *IVP_METHODS)
+
+
+def check_method(method):
+    """Return ``method`` if it is one of :data:`METHODS`, else raise
+    ``SimulationError`` naming it."""
+    if not isinstance(method, str) or (method.lower() != "rk4" and method not in IVP_METHODS):
+        raise SimulationError(f"unknown method {method!r}: use 'rk4' or one of {IVP_METHODS}")
+    return method
+
+
+def jacobian(f, x, eps=1e-6):
+    """Central-difference Jacobian of a map ``f(x)``, the step ``eps`` scaled per
+    coordinate by max(1, |x_i|).  Used for the return map (Poincare) and for the
+    closed loop's linearization (the RK4 step check)."""
+    x = np.asarray(x, float)
+    n = len(x)
+    J = np.empty((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps * max(1.0, abs(x[i]))
+        J[:, i] = (np.asarray(f(x + e)) - np.asarray(f(x - e))) / (2 * e[i])
+    return J
 
 
 @dataclass
@@ -43,23 +69,49 @@ def rk4_step(f, t, x, dt):
 
 
 class HybridSystem:
-    """flow(t, x) -> dx/dt; guard(t, x) -> float (impact when it crosses zero going
-    down); reset(x) -> post-impact state.
+    """A hybrid system: a flow, a guard and a reset (thesis fig. 2.2).
 
-    Options: ``accept(t, x)`` -- whether a crossing counts (a dead zone); ``check(t, x)``
-    -- None, or a reason to stop (a fall); ``dead_time`` -- no impact in the first
-    seconds of a phase; ``t_max`` -- the longest a phase may take; default integrator
-    settings ``method``, ``Ts``, ``rtol``, ``atol``."""
+    Parameters
+    ----------
+    flow : callable
+        ``flow(t, x) -> dx/dt``.
+    guard : callable
+        ``guard(t, x) -> float``; an impact is a crossing of zero going down.
+    reset : callable
+        ``reset(x) ->`` the post-impact state.
+    accept : callable, optional
+        ``accept(t, x) -> bool``: whether a crossing counts (a dead zone).
+    check : callable, optional
+        ``check(t, x) ->`` None, or a status string that stops the phase (a fall).
+    step_length : callable, optional
+        ``step_length(x_event) ->`` the distance covered by a step [m], for the
+        walking speed of a gait (:attr:`poincare.FixedPoint.speed`).
+    dead_time : float
+        No impact in the first ``dead_time`` seconds of a phase.
+    t_max : float
+        The longest a phase may take [s].
+    method, Ts, rtol, atol, max_step
+        Default integrator settings: one of :data:`METHODS`, the sampling period,
+        tolerances and the largest ``solve_ivp`` step.
+    name : str
+        For messages.
+    """
 
-    def __init__(self, flow, guard, reset, *, accept=None, check=None, dead_time=0.0,
-                 t_max=10.0, method="RK45", Ts=1e-3, rtol=1e-9, atol=1e-11, max_step=0.01,
-                 name=""):
+    def __init__(self, flow, guard, reset, *, accept=None, check=None, step_length=None,
+                 dead_time=0.0, t_max=10.0, method="RK45", Ts=1e-3, rtol=1e-9, atol=1e-11,
+                 max_step=0.01, name=""):
         self.flow, self.guard, self.reset = flow, guard, reset
         self.accept, self.check = accept, check
+        self._step_length = step_length
         self.dead_time, self.t_max = dead_time, t_max
         self.method, self.Ts, self.rtol, self.atol = method, Ts, rtol, atol
         self.max_step = max_step      # solve_ivp: a guard crossing twice within one
         self.name = name              # step would be missed, so steps stay short
+
+    def step_length(self, x_event):
+        """The distance covered by the step that ended at ``x_event`` [m] (NaN when
+        the system was built without ``step_length``)."""
+        return float("nan") if self._step_length is None else float(self._step_length(x_event))
 
     # -- one phase -----------------------------------------------------------
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
@@ -68,10 +120,8 @@ class HybridSystem:
         Ts = Ts or self.Ts
         t_max = self.t_max if t_max is None else t_max
         x0 = np.asarray(x0, float)
-        if method.lower() == "rk4":
+        if check_method(method).lower() == "rk4":
             return self._phase_rk4(x0, t0, Ts, t_max)
-        if method not in IVP_METHODS:
-            raise ValueError(f"unknown method {method!r}: use 'rk4' or one of {IVP_METHODS}")
         return self._phase_ivp(x0, t0, Ts, t_max, method, rtol or self.rtol, atol or self.atol)
 
     def _accepts(self, t, x):
@@ -181,9 +231,9 @@ class HybridSystem:
 
     def return_map(self, x, **kw):
         """P(x): the post-impact state after one phase from the post-impact state x,
-        and the phase's duration.  Raises ``RuntimeError`` when no impact comes."""
+        and the phase's duration.  Raises ``NoImpactError`` when no impact comes."""
         ph = self.phase(x, 0.0, **kw)
         if ph.status != "impact":
-            raise RuntimeError(f"no impact from this state: the phase ended by "
+            raise NoImpactError(f"no impact from this state: the phase ended by "
                                f"{ph.status!r} at t = {ph.t_event:.3f} s")
         return np.asarray(self.reset(ph.x_event), float), ph.t_event

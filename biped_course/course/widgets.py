@@ -86,7 +86,7 @@ class CoordinatesPanel:
     def __init__(self):
         import ipywidgets as W
 
-        from .numeric import numeric_model
+        from ..model.loader import numeric_model
         self.shape_model = numeric_model(5, coords="shape")
         self.rel_model = numeric_model(5, coords="relative")
         q0 = np.array([0.2, np.pi - 0.3, np.pi + 0.2, 0.4, 0.1])
@@ -108,7 +108,7 @@ class CoordinatesPanel:
     def update(self):
         import matplotlib.pyplot as plt
 
-        from .kinematics import shape2rel
+        from ..model.kinematics import shape2rel
         from .plots import stick_figure
         qs = self.q_shape
         qr = shape2rel(qs)
@@ -130,7 +130,7 @@ class LQRPanel:
 
     def __init__(self):
         import ipywidgets as W
-        from .lqr import THESIS_VMAX, THESIS_ZMAX
+        from ..control.lqr import THESIS_VMAX, THESIS_ZMAX
         mk = lambda d, v, lo, hi: W.FloatLogSlider(value=v, base=10, min=lo, max=hi,  # noqa: E731
                                                    description=d, continuous_update=False)
         self.z = [mk(f"z{i + 1}max", v, -2, 1) for i, v in enumerate(THESIS_ZMAX)]
@@ -146,7 +146,7 @@ class LQRPanel:
     def update(self):
         import matplotlib.pyplot as plt
 
-        from .lqr import design, linear_replacement_numeric
+        from ..control.lqr import design, linear_replacement_numeric
         res = design([2, 2], [s.value for s in self.z], [s.value for s in self.v])
         self.result = res
         K = res.K
@@ -187,18 +187,20 @@ class Dashboard:
     tolerances; sliders for link parameters, gait, LQR weights and saturation; and a
     Generate panel that writes the model modules."""
 
-    GAITS = {3: ["walk3", "thesis3"], 5: ["rabbit5", "thesis5"]}
-
     def __init__(self, gait="walk3"):
         import ipywidgets as W
-        from .gait import GAITS
-        g0 = GAITS[gait]
+
+        from .. import gait as gaits
+        from ..control.outputs import OutputFamily
+        from ..sim.hybrid import METHODS
+        self._registry = gaits
+        g0 = gaits.spec(gait)
         self.figures = {}
         self.result = None
         self.anim_html = ""
         lay = W.Layout(width="260px")
-        self.dof = W.Dropdown(options=[3, 5], value=g0["dof"], description="dof", layout=lay)
-        self.gait = W.Dropdown(options=self.GAITS[g0["dof"]], value=gait, description="gait",
+        self.dof = W.Dropdown(options=gaits.dofs(), value=g0.dof, description="dof", layout=lay)
+        self.gait = W.Dropdown(options=gaits.names(g0.dof), value=gait, description="gait",
                                layout=lay)
         self.coords_note = W.HTML()
         self.q0 = W.Text(description="q0", layout=W.Layout(width="420px"))
@@ -210,8 +212,7 @@ class Dashboard:
                                         layout=lay)
         self.Tsim = W.BoundedFloatText(value=0.0, min=0.0, max=1e4, description="Tsim [s]",
                                        layout=lay, tooltip="0: no limit")
-        self.solver = W.Dropdown(options=["rk4", "RK45", "RK23", "DOP853", "Radau", "BDF",
-                                          "LSODA"], value="rk4", description="solver",
+        self.solver = W.Dropdown(options=list(METHODS), value="rk4", description="solver",
                                  layout=lay)
         self.rtol = W.FloatLogSlider(value=1e-8, base=10, min=-12, max=-3, description="rtol",
                                      continuous_update=False)
@@ -222,10 +223,14 @@ class Dashboard:
                                         description="torso mass x", continuous_update=False)
         self.leg_scale = W.FloatSlider(value=1.0, min=0.7, max=1.3, step=0.01,
                                        description="leg length x", continuous_update=False)
-        self.torso = W.FloatSlider(value=0.2, min=0.0, max=0.5, step=0.01,
-                                   description="torso lean", continuous_update=False)
-        self.step_angle = W.FloatSlider(value=0.3, min=0.1, max=0.45, step=0.01,
-                                        description="step angle", continuous_update=False)
+        # one slider per design parameter any registered walker offers (WalkerSpec.sliders)
+        self.design_sliders = {}
+        for name in gaits.names():
+            for key, (label, lo, hi, step) in gaits.spec(name).sliders.items():
+                if key not in self.design_sliders:
+                    self.design_sliders[key] = W.FloatSlider(
+                        value=lo, min=lo, max=hi, step=step, description=label,
+                        continuous_update=False)
         self.zmax = W.FloatLogSlider(value=0.1, base=10, min=-2, max=0, description="z_max",
                                      continuous_update=False)
         self.vmax = W.FloatLogSlider(value=20, base=10, min=0, max=3, description="v_max",
@@ -234,7 +239,7 @@ class Dashboard:
                                   description="u_max [N m]", continuous_update=False,
                                   tooltip="0: no saturation")
         self.drop = W.BoundedIntText(value=10, min=1, max=200, description="Drop", layout=lay)
-        for s in (self.mass_scale, self.leg_scale, self.torso, self.step_angle, self.zmax,
+        for s in (self.mass_scale, self.leg_scale, *self.design_sliders.values(), self.zmax,
                   self.vmax, self.umax, self.rtol, self.atol):
             s.style = {"description_width": "110px"}
         # buttons
@@ -251,6 +256,8 @@ class Dashboard:
         self.gen_dof = W.Dropdown(options=[3, 5], value=3, description="dof", layout=lay)
         self.gen_conv = W.Dropdown(options=["physical", "thesis"], description="convention",
                                    layout=lay)
+        self.gen_outputs = W.Dropdown(options=[*OutputFamily.kinds(), "none"], value="thesis",
+                                      description="outputs", layout=lay)
         self.gen_cse = W.Checkbox(value=True, description="subexpressions (cse)")
         self.gen_folder = W.Text(value="generated_model", description="folder", layout=lay)
         self.status = W.HTML()
@@ -269,23 +276,24 @@ class Dashboard:
         self.generate_button.on_click(lambda b: self._safe(self.generate))
         self.dof.observe(lambda ch: self._safe(self._dof_changed), names="value")
         self.gait.observe(lambda ch: self._safe(self._gait_changed), names="value")
-        for s in (self.mass_scale, self.leg_scale, self.torso, self.step_angle, self.zmax,
+        for s in (self.mass_scale, self.leg_scale, *self.design_sliders.values(), self.zmax,
                   self.vmax, self.umax):
-            s.observe(lambda ch: self._safe(self.walk), names="value")
+            s.observe(self._slider_moved, names="value")
+        self._loading = False
         self._gait_changed()
         self.widget = W.VBox([
             W.HBox([self.dof, self.gait, self.coords_note]),
             W.HBox([self.q0, self.dq0]),
             W.HBox([self.steps, self.Ts, self.tstep, self.Tsim]),
             W.HBox([self.solver, self.rtol, self.atol]),
-            W.HBox([W.VBox([self.mass_scale, self.leg_scale, self.torso, self.step_angle]),
+            W.HBox([W.VBox([self.mass_scale, self.leg_scale, *self.design_sliders.values()]),
                     W.VBox([self.zmax, self.vmax, self.umax, self.drop])]),
             W.HBox([self.walk_button, self.play_button, self.stop_button, self.figs_button,
                     self.orb_button, self.gait_button, self.cog_button, self.reset_button]),
             self.status, self.view, self.anim, self.plots,
             W.HTML("<b>Generate</b> (the thesis's ModelGenerator2)"),
-            W.HBox([self.gen_dof, self.gen_conv, self.gen_cse, self.gen_folder,
-                    self.generate_button]),
+            W.HBox([self.gen_dof, self.gen_conv, self.gen_outputs, self.gen_cse,
+                    self.gen_folder, self.generate_button]),
         ])
 
     # -- messages -----------------------------------------------------------------
@@ -301,46 +309,51 @@ class Dashboard:
             self._say(f"{type(exc).__name__}: {exc}", ok=False)
 
     # -- model -----------------------------------------------------------------------
+    def _slider_moved(self, change):
+        if not self._loading:
+            self._safe(self.walk)
+
     def _dof_changed(self):
-        opts = self.GAITS[self.dof.value]
+        opts = self._registry.names(self.dof.value)
         self.gait.options = opts
         self.gait.value = opts[0]
         self._gait_changed()
 
     def _gait_changed(self):
-        from .gait import gait
-        from .kinematics import shape2rel
-        g = gait(self.gait.value)
+        from ..model.kinematics import shape2rel
+        spec = self._registry.spec(self.gait.value)
+        self._spec = spec
+        g = spec.gait()
         self._gait = g
-        d = g.get("design", {})
-        self.torso.disabled = self.step_angle.disabled = not d
-        if d:
-            self.torso.unobserve_all()
-            self.step_angle.unobserve_all()
-            self.torso.value, self.step_angle.value = d["torso"], d["step_angle"]
-            for s in (self.torso, self.step_angle):
-                s.observe(lambda ch: self._safe(self.walk), names="value")
-        q0 = np.asarray(g["q0"], float)
-        if g["dof"] == 5:                       # the thesis's GUI takes dof 5 in relative coords
-            q0 = shape2rel(q0)
+        self._loading = True                      # setting values is not a slider move
+        try:
+            for key, sl in self.design_sliders.items():
+                sl.disabled = key not in spec.sliders
+                if key in spec.sliders:
+                    sl.value = spec.design[key]
+        finally:
+            self._loading = False
+        q0, dq0 = np.asarray(g["q0"], float), np.asarray(g["dq0"], float)
+        if spec.gui_coords == "relative":         # the thesis's GUI takes dof 5 in relative coords
+            q0, dq0 = shape2rel(q0), dq0 @ self._R().T
             self.coords_note.value = "<i>q0 in relative (DH) coordinates, as the thesis's GUI</i>"
         else:
             self.coords_note.value = "<i>q0 in shape coordinates, as the thesis's GUI</i>"
         self.q0.value = format_vector(q0)
-        self.dq0.value = format_vector(g["dq0"] if g["dof"] == 3 else
-                                       np.asarray(g["dq0"]) @ self._R().T)
+        self.dq0.value = format_vector(dq0)
         self._say(f"gait {self.gait.value}: {g['how']}")
 
     def _R(self):
-        from .kinematics import conversion
-        return np.array(conversion(5)[0], float)
+        from ..model.kinematics import conversion
+        return np.array(conversion(self._spec.dof)[0], float)
 
     def walker(self):
         """The Walker the current settings describe."""
-        from .gait import build, design_outputs, outputs_to_data
-        from .presets import PRESETS
+        from ..model.presets import PRESETS
+        spec = self._spec
         g = dict(self._gait)
-        params = dict(PRESETS[g["params"]]["params"])
+        params = g["params"]
+        params = dict(PRESETS[params]["params"] if isinstance(params, str) else params)
         n = g["dof"]
         torso_i = n
         params[f"m{torso_i}"] *= self.mass_scale.value
@@ -351,23 +364,22 @@ class Dashboard:
                     params[f"c{i}"] *= self.leg_scale.value
         g["params"] = params
         m = n - 1
-        if "design" in g:
-            out = design_outputs(n, self.step_angle.value, self.torso.value,
-                                 g["design"].get("lead", 0.05))
-            g["outputs"] = outputs_to_data(out)
-        if g.get("K") != "thesis" or self.zmax.value != 0.1 or self.vmax.value != 20:
+        if spec.sliders:
+            moved = {k: self.design_sliders[k].value for k in spec.sliders}
+            g = {**spec.gait(**moved), "params": params}
+        if spec.K is None or self.zmax.value != 0.1 or self.vmax.value != 20:
             g["K"] = None
             g["zmax"] = [self.zmax.value, 10 * self.zmax.value] * m
             g["vmax"] = [self.vmax.value] * m
         g["u_max"] = self.umax.value if self.umax.value > 0 else None
-        return build(g)
+        return self._registry.build(g)
 
     def initial_state(self, walker):
         n = walker.model.dof
         q0 = parse_vector(self.q0.value, n, "q0")
         dq0 = parse_vector(self.dq0.value, n, "dq0")
-        if n == 5:
-            from .kinematics import rel2shape
+        if self._spec.gui_coords == "relative":
+            from ..model.kinematics import rel2shape
             q0 = rel2shape(q0)
             # the same pose on the branch the gait's phase variable expects
             ref = np.asarray(self._gait["q0"], float)
@@ -385,7 +397,7 @@ class Dashboard:
         self.result = r = w.walk(self.steps.value, q0, dq0, Tsim=Tsim, tstep=self.tstep.value,
                                  Ts=self.Ts.value, method=self.solver.value,
                                  rtol=self.rtol.value, atol=self.atol.value, progress=False)
-        ok = not r.fell and "too large" not in r.stop_reason and "singular" not in r.stop_reason
+        ok = r.outcome.ok
         if len(r.t):
             self.show_gait()
         else:
@@ -474,8 +486,16 @@ class Dashboard:
 
     def generate(self):
         """Generate: write the model's modules and LaTeX (the thesis's ModelGenerator2)."""
-        from .model import derive
+        from ..model.symbolic import derive
+        from ..control.outputs import OutputFamily
+        from ..errors import DesignError
         sym = derive(self.gen_dof.value, convention=self.gen_conv.value)
-        files = sym.generate(self.gen_folder.value, cse=self.gen_cse.value)
+        outputs = None
+        if self.gen_outputs.value != "none":
+            try:
+                outputs = OutputFamily.family(self.gen_outputs.value).default(sym.dof)
+            except DesignError:
+                outputs = None
+        files = sym.generate(self.gen_folder.value, cse=self.gen_cse.value, outputs=outputs)
         self.generated = files
         self._say("wrote " + ", ".join(str(f) for f in files))

@@ -1,33 +1,27 @@
 """The walking simulator (the thesis's TBiped, chapter 3.3): step by step, a swing
 phase under the IO-linearizing LQR controller, the rigid impact, the leg swap.
 
-    from biped_course.simulate import Walker
-    w = Walker.from_gait("walk3")
-    res = w.walk(steps=10)                 # fixed-step RK4, Ts = 1 ms (the thesis's)
-    res.stop_reason, res.step_times, res.points
+    from biped_course import gait
+    w = gait.build("walk3")                # a Walker
+    res = w.walk(10, w.gait["q0"], w.gait["dq0"])   # fixed-step RK4, Ts = 1 ms
+    res.outcome.reason, res.step_times, res.points
 
-The fixed-step RK4 path runs a compiled kernel (numba, :mod:`kernel_template`); the
-``solve_ivp`` methods use the generic :class:`~biped_course.hybrid.HybridSystem`.
+The fixed-step RK4 path runs a compiled kernel (numba, :mod:`.kernel`); the
+``solve_ivp`` methods use the generic :class:`~biped_course.sim.hybrid.HybridSystem`.
 """
 from __future__ import annotations
 
-import hashlib
 import time
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
-from . import codegen
-from .control import Controller, SingularDecouplingError
-from .hybrid import IVP_METHODS, HybridSystem, Phase
-from .numeric import ensure_generated
-
-STATUS = {0: "running", 1: "impact", 2: "fall", 3: "timeout", 4: "singular", 5: "diverged"}
-
-
-class IntegratorStepError(ValueError):
-    """The fixed RK4 step is too large for the closed loop's fastest stable mode."""
+from ..control.controller import Controller
+from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
+from ..model.numeric import as_state
+from .hybrid import HybridSystem, Phase, check_method, jacobian
+from .kernel import STATUS, kernel
+from .outcomes import Outcome, StopReason
 
 
 def rk4_amplification(z):
@@ -45,22 +39,6 @@ def rk4_max_step(lam):
         else:
             hi = mid
     return lo
-
-
-def kernel(model):
-    """The compiled closed-loop kernel of a model (written to the disk cache once,
-    compiled by numba once per machine)."""
-    key = codegen.model_key(model.dof, model.coords, model.convention)
-    folder = codegen.cache_dir(key)
-    ensure_generated(model.dof, model.coords, model.convention)
-    template = (Path(__file__).parent / "kernel_template.py").read_text()
-    path = folder / f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}.py"
-    if not path.exists():
-        src = ((folder / "dynamics.py").read_text() + "\n"
-               + (folder / "kinematics.py").read_text() + "\n" + template
-               + "\nD = jit(D)\nh = jit(h)\npositions = jit(positions)\n")
-        codegen.write_atomic(path, src)
-    return codegen.load_module(path, f"biped_course_gen.{folder.parent.name}.{key}.{path.stem}")
 
 
 @dataclass
@@ -94,13 +72,21 @@ class WalkResult:
     step: np.ndarray
     stance_x: np.ndarray
     steps: list
-    stop_reason: str
-    fell: bool
+    outcome: Outcome
     x_final: np.ndarray               # the state the next step would start from
     t_final: float
     stance_x_final: float
     wall_s: float = 0.0
     _points: np.ndarray = field(default=None, repr=False)
+
+    @property
+    def stop_reason(self):
+        """The outcome in words (:meth:`Outcome.sentence`)."""
+        return self.outcome.sentence()
+
+    @property
+    def fell(self):
+        return self.outcome.fell
 
     @property
     def n_steps(self):
@@ -170,7 +156,7 @@ class Walker:
     def __init__(self, model, outputs, K, u_max=None, x_dead=None, fall_height=None,
                  ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", name=""):
         if model.coords != "shape":
-            raise ValueError("the walker runs in shape coordinates; convert with "
+            raise SimulationError("the walker runs in shape coordinates; convert with "
                              "shape2rel / rel2shape")
         self.model, self.outputs = model, outputs
         self.controller = Controller(model, outputs, K, u_max=u_max, cond_max=cond_max)
@@ -183,18 +169,16 @@ class Walker:
         self.ground_tol = float(ground_tol)
         self.cond_max = float(cond_max)
         if impact_rule not in ("crossing", "contact"):
-            raise ValueError(f"impact_rule {impact_rule!r}: use 'crossing' or 'contact'")
+            raise SimulationError(f"impact_rule {impact_rule!r}: use 'crossing' or 'contact'")
         self.impact_rule = impact_rule
         self.name = name
         self._kernel = None
+        try:
+            self._form = outputs.kernel_form()
+        except NotImplementedError:      # a family the kernel cannot evaluate
+            self._form = None
 
     # -- construction --------------------------------------------------------
-    @classmethod
-    def from_gait(cls, name_or_gait, **changes):
-        """A walker for a gait preset of :mod:`biped_course.gait` (name or dict)."""
-        from .gait import build
-        return build(name_or_gait, **changes)
-
     def with_(self, **changes):
         """A copy with some of model / outputs / K / u_max / x_dead / fall_height
         changed."""
@@ -207,29 +191,47 @@ class Walker:
 
     # -- compiled pieces ------------------------------------------------------
     @property
+    def compiled(self):
+        """Whether the walker runs the compiled kernel (its outputs have a
+        :meth:`~biped_course.control.outputs.OutputFamily.kernel_form`)."""
+        return self._form is not None
+
+    @property
     def kern(self):
         if self._kernel is None:
+            if self._form is None:
+                raise SimulationError(f"outputs {type(self.outputs).__name__} have no "
+                                      "kernel form: the walker runs the Python controller")
             self._kernel = kernel(self.model)
         return self._kernel
 
     def _args(self):
         if getattr(self, "_args_cache", None) is None:
-            self._args_cache = self._make_args()
+            o, m, f = self.outputs, self.model, self._form
+            umax = np.zeros(o.m) if self.u_max is None else \
+                np.broadcast_to(np.asarray(self.u_max, float), (o.m,)).astype(float)
+            self._args_cache = (np.asarray(m.p, float), np.ascontiguousarray(m.B, float),
+                                f.H0, f.alpha, f.c, f.phase, np.ascontiguousarray(self.K),
+                                umax, self.cond_max)
         return self._args_cache
 
-    def _make_args(self):
-        o, m = self.outputs, self.model
-        umax = np.zeros(o.m) if self.u_max is None else \
-            np.broadcast_to(np.asarray(self.u_max, float), (o.m,)).astype(float)
-        return (np.asarray(m.p, float), np.ascontiguousarray(m.B, float),
-                np.ascontiguousarray(o.H0), np.ascontiguousarray(o.alpha),
-                np.ascontiguousarray(o.c), np.array([o.theta0, o.theta_start, o.theta_end]),
-                np.ascontiguousarray(self.K), umax, self.cond_max)
+    def _controller_out(self, t, x, out):
+        """The Python controller's flow, writing [M, u, y, dy, cond] into ``out``."""
+        n, m = self.model.dof, self.outputs.m
+        q, dq = x[:n], x[n:]
+        y, dy, A, _ = self.controller.lie(q, dq)
+        out[4 * m] = np.linalg.cond(A)
+        M, u, y, dy = self.controller.torques(q, dq, t)
+        out[:4 * m] = np.r_[M, u, y, dy]
+        return np.concatenate([dq, self.model.accel(q, dq, u)])
 
     def flow(self, t, x, out=None):
         """dx/dt of the controlled swing phase.  Raises SingularDecouplingError."""
         out = np.empty(4 * self.outputs.m + 1) if out is None else out
-        dx, st = self.kern.flow(np.asarray(x, float), *self._args(), out)
+        x = np.asarray(x, float)
+        if self._form is None:
+            return self._controller_out(t, x, out)
+        dx, st = self.kern.flow(x, *self._args(), out)
         if st == 4:
             n = self.model.dof
             raise SingularDecouplingError(x[:n], x[n:], out[-1], t)
@@ -237,13 +239,7 @@ class Walker:
 
     def closed_loop_eigenvalues(self, x, eps=1e-6):
         """Eigenvalues of the linearized closed-loop flow at x (central differences)."""
-        x = np.asarray(x, float)
-        J = np.empty((len(x), len(x)))
-        for i in range(len(x)):
-            e = np.zeros(len(x))
-            e[i] = eps * max(1.0, abs(x[i]))
-            J[:, i] = (self.flow(0, x + e) - self.flow(0, x - e)) / (2 * e[i])
-        return np.linalg.eigvals(J)
+        return np.linalg.eigvals(jacobian(lambda z: self.flow(0, z), x, eps))
 
     def check_rk4_step(self, x, Ts):
         """Raise IntegratorStepError if fixed-step RK4 with Ts is unstable for a stable
@@ -263,9 +259,8 @@ class Walker:
     def _controller_samples(self, X):
         m = self.outputs.m
         CO = np.empty((len(X), 4 * m + 1))
-        args = self._args()
         for k, x in enumerate(X):
-            self.kern.flow(x, *args, CO[k])
+            self.flow(0.0, x, CO[k])
         return CO
 
     def phase(self, x0, Ts=1e-3, tstep=2.0, method="rk4", rtol=1e-8, atol=1e-10):
@@ -273,7 +268,7 @@ class Walker:
         x0 = np.asarray(x0, float)
         m = self.outputs.m
         sw, hip = self.model.swing_foot_index, self.model.hip
-        if method.lower() == "rk4":
+        if check_method(method).lower() == "rk4" and self._form is not None:
             N = int(np.ceil(tstep / Ts)) + 3
             T = np.empty(N)
             X = np.empty((N, len(x0)))
@@ -283,56 +278,30 @@ class Walker:
                 self.ground_tol, self.impact_rule == "contact", T, X, CO)
             return Phase(T[:k].copy(), X[:k].copy(), STATUS[int(st)], float(te),
                          np.asarray(xe)), CO[:k].copy(), int(pt)
-        if method not in IVP_METHODS:
-            raise ValueError(f"unknown method {method!r}: use 'rk4' or one of {IVP_METHODS}")
-        sysm = self.hybrid_system()
         try:
-            ph = sysm.phase(x0, 0.0, method=method, Ts=Ts, rtol=rtol, atol=atol, t_max=tstep)
+            ph = HybridSystem.phase(self.hybrid_system(), x0, 0.0, method=method, Ts=Ts,
+                                    rtol=rtol, atol=atol, t_max=tstep)
         except SingularDecouplingError as exc:
             ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0), x0,
-                       {"error": str(exc)})
-        pt = -1
-        if ph.status.startswith("fall:"):
-            pt = int(ph.status.split(":")[1])
-            ph.status = "fall"
+                       {"error": exc})
+        pt = self._fall_point(ph.x_event) if ph.status == "fall" else -1
         return ph, self._controller_samples(ph.x), pt
 
     def _fall_point(self, x):
+        """-1 when standing, else the index of the point that fell (the kernel's rule;
+        the Python copy of it below serves walkers without a kernel)."""
         P = self.model.kin.positions(x[:self.model.dof], self.model.p)
-        return int(self.kern.check_fall(P, self.model.swing_foot_index, self.model.hip,
-                                        self.fall_height, self.ground_tol, self.x_dead))
+        args = (P, self.model.swing_foot_index, self.model.hip, self.fall_height,
+                self.ground_tol, self.x_dead)
+        if self._form is not None:
+            return int(self.kern.check_fall(*args))
+        from . import kernel_template
+        return int(kernel_template.check_fall(*args))
 
     def hybrid_system(self):
-        """This walker as a generic HybridSystem (for poincare and solve_ivp)."""
-        n = self.model.dof
-        sw = self.model.swing_foot_index
-        kin, p = self.model.kin, self.model.p
-
-        def guard(t, x):
-            return kin.positions(x[:n], p)[sw, 1]
-
-        def accept(t, x):
-            return kin.positions(x[:n], p)[sw, 0] > self.x_dead
-
-        def check(t, x):
-            pt = self._fall_point(x)
-            return f"fall:{pt}" if pt >= 0 else None
-
-        hs = HybridSystem(self.flow, guard, self.reset, accept=accept, check=check,
-                          t_max=2.0, method="rk4", Ts=1e-3, name=self.name)
-        walker = self
-
-        def phase(x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
-            method = method or "rk4"
-            if method.lower() == "rk4":
-                ph, _, _ = walker.phase(x0, Ts or 1e-3, t_max or 2.0, "rk4")
-                ph.t = ph.t + t0
-                ph.t_event += t0
-                return ph
-            return HybridSystem.phase(hs, x0, t0, method, Ts, rtol, atol, t_max)
-        hs.phase = phase
-        hs.step_length = lambda xe: float(kin.positions(xe[:n], p)[sw, 0])
-        return hs
+        """This walker as a :class:`WalkerSystem` (a HybridSystem, for poincare and
+        solve_ivp)."""
+        return WalkerSystem(self)
 
     def reset(self, x):
         """Impact map and relabelling (2.66)-(2.72) on x = [q; dq]."""
@@ -343,23 +312,56 @@ class Walker:
     # -- the walk ---------------------------------------------------------------
     def walk(self, steps=10, q0=None, dq0=None, Tsim=None, tstep=2.0, Ts=1e-3,
              method="rk4", rtol=1e-8, atol=1e-10, start=None, progress=None):
-        """Walk up to ``steps`` steps (or ``Tsim`` seconds).  Starts from (q0, dq0), or
-        continues a previous :class:`WalkResult` ``start``.  Never raises for what the
-        robot does: a fall, a step longer than ``tstep``, a singular decoupling matrix,
-        an RK4 step too large are reported in ``stop_reason``."""
+        """Walk step by step: swing phase, impact, leg swap (thesis 3.3).
+
+        Parameters
+        ----------
+        steps : int
+            The most steps to walk.
+        q0, dq0 : array_like, optional
+            Initial state (shape coordinates); or give ``start``.
+        Tsim : float, optional
+            The most simulated time [s].
+        tstep : float
+            The longest a step may take [s]; a longer one ends the walk (stalled).
+        Ts : float
+            Sampling period [s]; also the RK4 step.
+        method : str
+            "rk4" (the compiled kernel) or a ``solve_ivp`` method (:data:`METHODS`).
+        rtol, atol : float
+            Tolerances of the ``solve_ivp`` methods.
+        start : WalkResult, optional
+            Continue a previous walk from its final state.
+        progress : bool, optional
+            A progress bar (default: for 50 steps or more).
+
+        Returns
+        -------
+        WalkResult
+            Samples, steps and the :class:`~biped_course.sim.outcomes.Outcome`.  What
+            the robot does (a fall, a stall, a singular decoupling matrix, an RK4 step
+            too large) is reported there, never raised.
+
+        Raises
+        ------
+        SimulationError
+            For settings that cannot work (Ts or tstep not positive, an unknown method).
+        ModelError
+            For an initial state of the wrong length or with NaN in it.
+        """
         t_wall = time.perf_counter()
         n = self.model.dof
-        if Ts <= 0 or not np.isfinite(Ts):
-            raise ValueError(f"Ts = {Ts}: the sampling period must be positive")
-        if tstep <= 0:
-            raise ValueError(f"tstep = {tstep}: the longest step time must be positive")
+        if not (Ts > 0 and np.isfinite(Ts)):
+            raise SimulationError(f"Ts = {Ts}: the sampling period must be positive")
+        if not tstep > 0:
+            raise SimulationError(f"tstep = {tstep}: the longest step time must be positive")
+        check_method(method)
         if start is not None:
             x = start.x_final.copy()
             t0, x_st, k0 = start.t_final, start.stance_x_final, len(start.steps)
         else:
-            from .numeric import as_state
             if q0 is None or dq0 is None:
-                raise ValueError("give q0 and dq0, or start= a previous result")
+                raise SimulationError("give q0 and dq0, or start= a previous result")
             x = np.concatenate([as_state(q0, n, "q0"), as_state(dq0, n, "dq0")])
             t0, x_st, k0 = 0.0, 0.0, 0
         Tsim = np.inf if Tsim is None else float(Tsim)
@@ -371,19 +373,20 @@ class Walker:
             except ImportError:
                 bar = None
         chunks, step_list = [], []
-        stop, fell = f"walked the {steps} steps asked for", False
+        outcome = Outcome(StopReason.WALKED, steps)
         for k in range(steps):
+            here = k0 + k + 1
             if t0 >= Tsim:
-                stop = f"reached Tsim = {Tsim:g} s"
+                outcome = Outcome(StopReason.TSIM, here, t0, Tsim)
                 break
             if method.lower() == "rk4":
                 try:
                     self.check_rk4_step(x, Ts)
                 except IntegratorStepError as exc:
-                    stop = f"step {k0 + k + 1}: {exc}"
+                    outcome = Outcome(StopReason.STEP_TOO_LARGE, here, t0, error=exc)
                     break
                 except SingularDecouplingError as exc:
-                    stop = f"step {k0 + k + 1}: {exc}"
+                    outcome = Outcome(StopReason.SINGULAR, here, t0, error=exc)
                     break
             ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol, atol)
             chunks.append((ph.t + t0, ph.x, CO, np.full(len(ph.t), k0 + k),
@@ -406,29 +409,26 @@ class Walker:
             x = ph.x_event
             t0 = t_at
             if ph.status == "fall":
-                fell = True
+                role = ("hip" if pt == self.model.hip else
+                        "swing foot" if pt == self.model.swing_foot_index else "")
                 name = self.model.point_names[pt] if pt >= 0 else "a point"
-                why = (f"the hip dropped below {self.fall_height:.3g} m"
-                       if pt == self.model.hip else
-                       "the swing foot went through the ground ahead of the stance foot"
-                       if pt == self.model.swing_foot_index else f"the {name} hit the ground")
-                stop = f"the robot fell at step {k0 + k + 1} (t = {t_at:.3f} s): {why}"
+                outcome = Outcome(StopReason.FALL, here, t_at, self.fall_height, name, role)
             elif ph.status == "timeout":
-                stop = (f"reached Tsim = {Tsim:g} s" if t_at >= Tsim - 1e-12 else
-                        f"step {k0 + k + 1} took longer than tstep = {tstep:g} s "
-                        f"(t = {t_at:.3f} s): the robot stopped or stalled")
+                outcome = (Outcome(StopReason.TSIM, here, t_at, Tsim)
+                           if t_at >= Tsim - 1e-12 else
+                           Outcome(StopReason.TIMEOUT, here, t_at, tstep))
             elif ph.status == "singular":
-                exc = SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
-                stop = f"step {k0 + k + 1}: {exc}"
+                exc = ph.info.get("error") or SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
+                outcome = Outcome(StopReason.SINGULAR, here, t_at, error=exc)
             else:
-                stop = f"step {k0 + k + 1}: the state diverged at t = {t_at:.3f} s"
+                outcome = Outcome(StopReason.DIVERGED, here, t_at)
             break
         if bar is not None:
             bar.close()
-        return self._assemble(chunks, step_list, stop, fell, x, t0, x_st, start,
+        return self._assemble(chunks, step_list, outcome, x, t0, x_st, start,
                               time.perf_counter() - t_wall)
 
-    def _assemble(self, chunks, step_list, stop, fell, x, t0, x_st, start, wall):
+    def _assemble(self, chunks, step_list, outcome, x, t0, x_st, start, wall):
         n, m = self.model.dof, self.outputs.m
         parts = [] if start is None else [(start.t, np.column_stack([start.q, start.dq]),
                                            np.column_stack([start.M, start.u, start.y,
@@ -447,5 +447,43 @@ class Walker:
         steps = ([] if start is None else list(start.steps)) + step_list
         return WalkResult(self, T, X[:, :n], X[:, n:], CO[:, :m], CO[:, m:2 * m],
                           CO[:, 2 * m:3 * m], CO[:, 3 * m:4 * m], CO[:, 4 * m], S, XS,
-                          steps, stop, fell, x, t0, x_st,
+                          steps, outcome, x, t0, x_st,
                           wall + (start.wall_s if start is not None else 0.0))
+
+
+class WalkerSystem(HybridSystem):
+    """A :class:`Walker` as a generic :class:`~biped_course.sim.hybrid.HybridSystem`:
+    the guard is the swing foot's height, accepted ahead of the dead zone; a fall
+    stops a phase; the reset is the impact map.  Fixed-step RK4 phases run the
+    walker's compiled kernel, so Poincare analysis sees the same walk as
+    :meth:`Walker.walk`."""
+
+    def __init__(self, walker):
+        self.walker = w = walker
+        n, sw = w.model.dof, w.model.swing_foot_index
+        kin, p = w.model.kin, w.model.p
+
+        def guard(t, x):
+            return kin.positions(x[:n], p)[sw, 1]
+
+        def accept(t, x):
+            return kin.positions(x[:n], p)[sw, 0] > w.x_dead
+
+        def check(t, x):
+            return "fall" if w._fall_point(x) >= 0 else None
+
+        def step_length(x_event):
+            return kin.positions(x_event[:n], p)[sw, 0]
+
+        super().__init__(w.flow, guard, w.reset, accept=accept, check=check,
+                         step_length=step_length, t_max=2.0, method="rk4", Ts=1e-3,
+                         name=w.name)
+
+    def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
+        method = check_method(method or "rk4")
+        if method.lower() == "rk4" and self.walker.compiled:
+            ph, _, _ = self.walker.phase(x0, Ts or 1e-3, t_max or 2.0, "rk4")
+            ph.t = ph.t + t0
+            ph.t_event += t0
+            return ph
+        return super().phase(x0, t0, method, Ts, rtol, atol, t_max)

@@ -55,7 +55,7 @@ def _angles_equal(a, b, tol):
 # -- chapter 1: coordinates ---------------------------------------------------------
 def check_shape_to_relative(q_shape, q_rel):
     """Chapter 1: q_rel are the DH relative coordinates of the dof-5 pose q_shape."""
-    from .kinematics import shape2rel
+    from ..model.kinematics import shape2rel
     q_rel, bad = _array(q_rel, (5,), "q_rel")
     if q_rel is None:
         return bad
@@ -70,8 +70,8 @@ def check_shape_to_relative(q_shape, q_rel):
 
 def check_hip_position(p_hip, dof=3, q=None):
     """Chapter 1: the hip position of the thesis's dof-3 initial pose (2.22)."""
-    from .numeric import numeric_model
-    from .presets import preset
+    from ..model.loader import numeric_model
+    from ..model.presets import preset
     p_hip, bad = _array(p_hip, (2,), "p_hip")
     if p_hip is None:
         return bad
@@ -92,7 +92,7 @@ def check_D11_physical(expr):
     model's symbols)."""
     import sympy as sp
 
-    from .model import derive
+    from ..model.symbolic import derive
     sym = derive(3)
     try:
         diff = sp.simplify(sp.expand(sp.sympify(expr) - sym.D[0, 0]))
@@ -120,8 +120,8 @@ def check_property_of_C(answer):
 def impact_case():
     """Chapter 3's impact: the three-link biped (presets.THREE_LINK) just before its
     swing foot lands 0.59 m ahead, falling at 0.3 m/s."""
-    from .numeric import numeric_model
-    from .presets import preset
+    from ..model.loader import numeric_model
+    from ..model.presets import preset
     m = numeric_model(3, preset("threelink")["params"])
     a = 0.3
     q = np.array([np.pi + a - 0.2, np.pi - a - 0.2, 0.2])
@@ -170,10 +170,10 @@ def check_relative_degree(r):
 def check_decoupling_matrix(A, q=None):
     """Chapter 4: the thesis's decoupling matrix L_g L_f h at the linearity check's
     initial pose (thesis model and constants, outputs (2.113))."""
-    from .control import Controller, pose_on_outputs
-    from .numeric import numeric_model
-    from .outputs import thesis_outputs
-    from .presets import preset
+    from ..control.controller import Controller, pose_on_outputs
+    from ..model.loader import numeric_model
+    from ..control.outputs import thesis_outputs
+    from ..model.presets import preset
     A, bad = _array(A, (2, 2), "A")
     if A is None:
         return bad
@@ -193,7 +193,7 @@ def check_decoupling_matrix(A, q=None):
 # -- chapter 5: LQR -------------------------------------------------------------------
 def check_lqr_gain(K, z_max, v_max):
     """Chapter 5: the LQR gain for the thesis's linear replacement and given bounds."""
-    from .lqr import design
+    from ..control.lqr import design
     K, bad = _array(K, (2, 4), "K")
     if K is None:
         return bad
@@ -207,7 +207,7 @@ def check_lqr_gain(K, z_max, v_max):
 
 def check_poles(poles, K):
     """Chapter 5: the closed-loop poles of Az - Bz K (2.135)-(2.136)."""
-    from .lqr import linear_replacement_numeric
+    from ..control.lqr import linear_replacement_numeric
     Az, Bz, _, _ = linear_replacement_numeric([2, 2])
     ref = np.sort_complex(np.linalg.eigvals(Az - Bz @ np.asarray(K, float)))
     try:
@@ -222,7 +222,7 @@ def check_poles(poles, K):
 # -- chapter 6: simulation ------------------------------------------------------------
 def check_rk4_limit(Ts_max, lam=-100.0):
     """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s)."""
-    from .simulate import rk4_max_step
+    from ..sim.walker import rk4_max_step
     ref = rk4_max_step(lam)
     Ts_max, bad = _scalar(Ts_max, "Ts_max")
     if Ts_max is None:
@@ -236,7 +236,7 @@ def check_rk4_limit(Ts_max, lam=-100.0):
 
 def check_step_period(T, gait_name="walk3"):
     """Chapter 6: the converged step period of a gait preset (within 1 ms)."""
-    from .gait import walk
+    from ..gait import walk
     r = walk(gait_name, 30)
     return _check_scalar(T, "T", r.period, 1e-3, f"right: {r.period:.4f} s",
                          "walk long enough for the steps to converge, then read the last "
@@ -255,8 +255,8 @@ def check_stability(eigenvalues, stable):
 
 def check_compass_period(T):
     """Chapter 7: the step time of the passive compass gait (Goswami et al. 1998)."""
-    from .compass import REFERENCE_FIXED_POINT, compass_gait
-    from .poincare import fixed_point
+    from ..sim.compass import REFERENCE_FIXED_POINT, compass_gait
+    from ..sim.poincare import fixed_point
     fp = fixed_point(compass_gait(), REFERENCE_FIXED_POINT)
     return _check_scalar(T, "T", fp.period, 1e-3, f"right: {fp.period:.4f} s per step",
                          "find the fixed point with poincare.fixed_point and read .period")
@@ -265,7 +265,7 @@ def check_compass_period(T):
 # -- chapter 8: five links -------------------------------------------------------------
 def check_total_mass(M):
     """Chapter 8: RABBIT's total mass."""
-    from .presets import RABBIT
+    from ..model.presets import RABBIT
     ref = sum(v for k, v in RABBIT["params"].items() if k.startswith("m"))
     return _check_scalar(M, "M", ref, 1e-9, f"right: {ref:g} kg",
                          "add m1..m5: two shins, two thighs and the torso")
@@ -274,12 +274,12 @@ def check_total_mass(M):
 def check_knee_clearance(knee_peak):
     """Chapter 8: a peak swing-knee bend (rad) that keeps the RABBIT swing foot above
     the ground during the whole swing (the legs passing each other included)."""
-    from .gait import clearance, design_outputs
-    from .numeric import numeric_model
+    from ..gait import clearance, spec
+    from ..model.loader import numeric_model
     k, bad = _scalar(knee_peak, "knee_peak")
     if k is None:
         return bad
-    out = design_outputs(5, 0.25, 0.25)
+    out = spec("rabbit5").outputs(step_angle=0.25, torso=0.25)
     out.alpha[2] = out.alpha[2] / out.alpha[2].max() * k
     low, _ = clearance(numeric_model(5), out, -np.inf)     # the whole swing, knees bend
     if low > 0:
@@ -301,7 +301,7 @@ def check_dashboard_walk(dash, steps=10):
 def check_torque_limit(u_limit, gait_name="walk3", steps=10, tol=5.0):
     """Chapter 9: the smallest torque limit u_max (N m, to within ``tol``) at which the
     gait still walks ``steps`` steps: it must walk at u_limit and fall at u_limit - tol."""
-    from .gait import build
+    from ..gait import build
     u, bad = _scalar(u_limit, "u_limit")
     if u is None:
         return bad

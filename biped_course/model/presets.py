@@ -1,13 +1,15 @@
 """Parameter sets and initial states, as plain data a student can copy and edit.
 
 Every preset is a dict with ``params`` (link parameters in the thesis's link order,
-see :mod:`biped_course.kinematics`), the ``convention`` and ``coords`` it belongs to,
+see :mod:`biped_course.model.kinematics`), the ``convention`` and ``coords`` it belongs to,
 an initial state where one is published, and its ``source``.
 """
 from __future__ import annotations
 
 import copy
 import math
+
+from ..errors import ModelError
 
 PI = math.pi
 
@@ -100,7 +102,7 @@ def preset(name):
     try:
         return copy.deepcopy(PRESETS[name])
     except KeyError:
-        raise ValueError(f"unknown preset {name!r}: choose from {sorted(PRESETS)}") from None
+        raise ModelError(f"unknown preset {name!r}: choose from {sorted(PRESETS)}") from None
 
 
 def default_params(dof, convention="physical"):

@@ -1,7 +1,7 @@
 """Controller design in one call: outputs, relative degree, decoupling matrix, LQR.
 
 This is what ``python -m biped_course design`` prints, and what the chapters and the
-dashboard use to build a :class:`~biped_course.control.Controller`.
+dashboard use to build a :class:`~biped_course.control.controller.Controller`.
 """
 from __future__ import annotations
 
@@ -9,10 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import DesignError
+from ..model.presets import PRESETS, default_preset
 from . import lqr as lqr_mod
-from .control import Controller, pose_on_outputs
-from .outputs import bezier_outputs, thesis_outputs
-from .presets import PRESETS, default_preset
+from .controller import Controller, pose_on_outputs
+from .outputs import OutputFamily
 
 
 def default_bounds(m):
@@ -21,11 +22,8 @@ def default_bounds(m):
 
 
 def make_outputs(dof, kind="thesis"):
-    if kind == "thesis":
-        return thesis_outputs(dof)
-    if kind == "bezier":
-        return bezier_outputs(dof)
-    raise ValueError(f"unknown outputs {kind!r}: use 'thesis' or 'bezier'")
+    """The default outputs of a registered family (:meth:`OutputFamily.kinds`)."""
+    return OutputFamily.family(kind).default(dof)
 
 
 def reference_pose(dof, convention, outputs):
@@ -33,7 +31,7 @@ def reference_pose(dof, convention, outputs):
     name = default_preset(dof, convention)
     q0 = PRESETS[name]["q0"] if name else None
     if q0 is None:
-        raise ValueError(f"no reference pose for dof {dof}")
+        raise DesignError(f"no reference pose for dof {dof}")
     return pose_on_outputs(outputs, q0)
 
 
@@ -70,11 +68,11 @@ class Design:
 def design(dof=3, convention="physical", outputs="thesis", z_max=None, v_max=None,
            N=None, params=None, symbolic_check=True):
     """Outputs + relative degree + LQR for a dof-3 or dof-5 model (shape coordinates)."""
-    from .numeric import numeric_model
+    from ..model.loader import numeric_model
     model = numeric_model(dof, params, coords="shape", convention=convention)
     out = make_outputs(dof, outputs) if isinstance(outputs, str) else outputs
     if symbolic_check:
-        from .model import derive
+        from ..model.symbolic import derive
         r = symbolic_relative_degree(derive(dof, convention=convention), out)
     else:
         r = out.relative_degree

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ModelError
+
 
 def extended_model(sw):
     """D_I, C_I, G_I, B_I (2.76)-(2.95) and the swing-foot Jacobian, from the dict of
@@ -88,7 +90,7 @@ def solve_impact(DI, J, dq, Q, Pi, q):
     try:
         sol = np.linalg.solve(A, rhs)
     except np.linalg.LinAlgError:
-        raise ValueError("the impact system (2.66) is singular at this pose: the swing "
+        raise ModelError("the impact system (2.66) is singular at this pose: the swing "
                          "foot's Jacobian has lost rank (a stretched or folded leg?)") from None
     dq_plus_I = sol[:N]
     F = sol[N:]

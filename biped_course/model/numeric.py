@@ -10,33 +10,17 @@ import math
 
 import numpy as np
 
-from . import codegen
-from .checks import check_convention, check_dof
+from ..errors import ModelError
 from .impact import solve_impact
 from .presets import default_params
 
 PARTS = ("dynamics", "kinematics", "impact")
 
 
-def ensure_generated(dof, coords, convention, symbolic=None):
-    """Load the generated modules of a model from the disk cache, writing them first
-    (from ``symbolic``, or a fresh ``derive``) when they are missing."""
-    folder = codegen.cache_dir(codegen.model_key(dof, coords, convention))
-    paths = {p: folder / f"{p}.py" for p in PARTS}
-    if not all(f.exists() for f in paths.values()):
-        if symbolic is None:
-            from .model import derive
-            symbolic = derive(dof, convention=convention, coords=coords)
-        for part, src in symbolic.part_sources().items():
-            codegen.write_atomic(paths[part], src)
-    return {p: codegen.load_module(f, f"biped_course_gen.{folder.parent.name}."
-                                      f"{folder.name}.{p}") for p, f in paths.items()}
-
-
 def validate_params(names, dof, convention, params=None):
     """Check a parameter set and return it complete, as floats in ``names`` order.
 
-    Raises ``ValueError`` naming the culprit: an unknown or missing name, a length,
+    Raises ``ModelError`` naming the culprit: an unknown or missing name, a length,
     mass or inertia that is not positive, a centre of mass outside its link."""
     given = default_params(dof, convention) if params is None else dict(params)
     names = list(names)
@@ -53,13 +37,13 @@ def validate_params(names, dof, convention, params=None):
         if k in thesis_alias:
             ref = thesis_alias[k]
             if ref in given and not math.isclose(float(given[k]), float(given[ref])):
-                raise ValueError(
+                raise ModelError(
                     f"parameter {k}={given[k]} differs from {ref}={given[ref]}: the thesis "
                     f"convention writes every leg segment with {ref} (2.36)-(2.48); "
                     "use convention='physical' for unequal links")
             del given[k]
             continue
-        raise ValueError(f"unknown parameter {k!r} for the dof-{dof} {convention} model "
+        raise ModelError(f"unknown parameter {k!r} for the dof-{dof} {convention} model "
                          f"(its parameters: {', '.join(names)})")
     for nm in names:
         if nm.startswith("c") and nm not in given:
@@ -68,41 +52,41 @@ def validate_params(names, dof, convention, params=None):
                 given[nm] = float(given[f"l{i}"]) / 2
     missing = [nm for nm in names if nm not in given]
     if missing:
-        raise ValueError(f"missing parameter(s) {', '.join(missing)} for the dof-{dof} "
+        raise ModelError(f"missing parameter(s) {', '.join(missing)} for the dof-{dof} "
                          f"{convention} model")
     vals = {}
     for nm in names:
         try:
             v = float(given[nm])
         except (TypeError, ValueError):
-            raise ValueError(f"parameter {nm}={given[nm]!r} is not a number") from None
+            raise ModelError(f"parameter {nm}={given[nm]!r} is not a number") from None
         if not math.isfinite(v):
-            raise ValueError(f"parameter {nm}={v} is not finite")
+            raise ModelError(f"parameter {nm}={v} is not finite")
         kind = nm[0]
         if kind in "lmJ" and v <= 0:
             what = {"l": "length", "m": "mass", "J": "moment of inertia"}[kind]
-            raise ValueError(f"parameter {nm}={v}: a {what} must be positive")
+            raise ModelError(f"parameter {nm}={v}: a {what} must be positive")
         if nm == "g" and v < 0:
-            raise ValueError(f"parameter g={v}: gravity must not be negative")
+            raise ModelError(f"parameter g={v}: gravity must not be negative")
         vals[nm] = v
     for nm in names:
         if nm.startswith("c"):
             i = nm[1:]
             c, l = vals[nm], vals[f"l{i}"]
             if not 0 <= c <= l:
-                raise ValueError(f"parameter {nm}={c}: the centre of mass of link {i} "
+                raise ModelError(f"parameter {nm}={c}: the centre of mass of link {i} "
                                  f"lies outside the link (0 <= c{i} <= l{i}={l})")
     return vals
 
 
 def as_state(x, n, name):
-    """A float vector of length n, or a ``ValueError`` that names ``name``."""
+    """A float vector of length n, or a ``ModelError`` that names ``name``."""
     a = np.asarray(x, dtype=float)
     if a.shape != (n,):
-        raise ValueError(f"{name} has shape {a.shape}, expected ({n},): one entry per "
+        raise ModelError(f"{name} has shape {a.shape}, expected ({n},): one entry per "
                          f"coordinate of the dof-{n} model")
     if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} contains NaN or inf: {a}")
+        raise ModelError(f"{name} contains NaN or inf: {a}")
     return a
 
 
@@ -225,11 +209,3 @@ class NumericModel:
         w = -self.kin.omega(q, dq)              # omega is clockwise positive
         return float(np.sum(self.masses * (r[:, 0] * v[:, 1] - r[:, 1] * v[:, 0]))
                      + np.sum(self.inertias * w))
-
-
-def numeric_model(dof, params=None, coords="shape", convention="physical"):
-    """The compiled model of a dof, straight from the disk cache when it is there
-    (no sympy, no derivation); otherwise derived once and cached."""
-    check_convention(convention)
-    dof = check_dof(dof, coords)
-    return NumericModel(ensure_generated(dof, coords, convention), params)

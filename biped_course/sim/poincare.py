@@ -13,6 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ConvergenceError, NoImpactError
+from .hybrid import jacobian
+
 
 @dataclass
 class FixedPoint:
@@ -40,17 +43,6 @@ class FixedPoint:
         return float(np.abs(self.eigenvalues).max())
 
 
-def jacobian(P, x, eps):
-    """Central differences of a map, eps scaled per coordinate."""
-    n = len(x)
-    J = np.empty((n, n))
-    for i in range(n):
-        e = np.zeros(n)
-        e[i] = eps * max(1.0, abs(x[i]))
-        J[:, i] = (P(x + e) - P(x - e)) / (2 * e[i])
-    return J
-
-
 def section_eigenvalues(J, rank_tol=1e-7):
     """Eigenvalues of dP restricted to the section: dP maps into the tangent space of
     the post-impact surface, spanned by its leading left singular vectors."""
@@ -64,9 +56,9 @@ def section_eigenvalues(J, rank_tol=1e-7):
 def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
     """Period-one fixed point of ``system``'s return map, by Newton on P(x) - x.
 
-    ``system``: any :class:`~biped_course.hybrid.HybridSystem`; ``x0``: a guess of the
+    ``system``: any :class:`~biped_course.sim.hybrid.HybridSystem`; ``x0``: a guess of the
     post-impact state.  ``phase_kw`` go to the integrator (method, Ts, rtol, atol).
-    Raises ``RuntimeError`` when Newton does not converge (with the last residual)."""
+    Raises ``ConvergenceError`` when Newton does not converge (with the last residual)."""
     def P(x):
         return system.return_map(x, **phase_kw)[0]
     x = np.asarray(x0, float).copy()
@@ -83,11 +75,11 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
         scale = min(1.0, 0.2 / max(np.abs(dx).max(), 1e-300))
         x = x + scale * dx
     else:
-        raise RuntimeError(f"Newton on P(x) - x did not converge in {max_iter} iterations "
+        raise ConvergenceError(f"Newton on P(x) - x did not converge in {max_iter} iterations "
                            f"(residual {res:.3g}); try a better initial guess")
     J = jacobian(P, x, eps)
     ph = system.phase(x, 0.0, **phase_kw)
-    sl = system.step_length(ph.x_event) if hasattr(system, "step_length") else float("nan")
+    sl = system.step_length(ph.x_event)
     return FixedPoint(x, section_eigenvalues(J), float(ph.t_event), J, np.linalg.eigvals(J),
                       eps, it, res, sl)
 
@@ -99,7 +91,7 @@ def iterate(system, x0, steps, **phase_kw):
     for _ in range(steps):
         try:
             x, _ = system.return_map(xs[-1], **phase_kw)
-        except RuntimeError:
+        except NoImpactError:
             break
         xs.append(x)
     return np.array(xs)

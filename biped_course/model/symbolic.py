@@ -7,7 +7,6 @@ modules, and ``latex()`` exports the matrices.
 """
 from __future__ import annotations
 
-import os
 import pickle
 import time
 from pathlib import Path
@@ -16,8 +15,8 @@ import sympy as sp
 
 from . import codegen
 from .impact import extended_model
-from .kinematics import check_dof
-from .lagrange import check_convention, kinetic_energy_direct, swing_model
+from .checks import check_convention, check_dof
+from .lagrange import kinetic_energy_direct, swing_model
 
 _MEMORY = {}
 model_key = codegen.model_key
@@ -181,18 +180,31 @@ class SymbolicModel:
                                      self._meta(), fns + [lie], what="derive()") + \
             f"\nOUTPUT_NAMES = {list(outputs.names)!r}\n"
 
-    def generate(self, folder, cse=True, prefix="", outputs="thesis"):
-        """Write the model as standalone modules (``dynamics.py``, ``kinematics.py``,
-        ``impact.py``, and ``outputs.py`` for the thesis's outputs of dof 3 and 5 or a
-        given :class:`VirtualConstraints`) and its matrices as ``model.tex``, like the
-        thesis's m-files (3.2).  Returns the list of written paths."""
+    def generate(self, folder, cse=True, prefix="", outputs=None):
+        """Write the model as standalone modules, like the thesis's m-files (3.2).
+
+        Parameters
+        ----------
+        folder : path
+            Where to write; created if missing.
+        cse : bool
+            Eliminate common subexpressions (``False`` writes every expression in full).
+        prefix : str
+            Prepended to every file name.
+        outputs : OutputFamily, optional
+            Outputs to write as ``outputs.py`` (y, H, curvature and the Lie
+            derivatives), e.g. ``ThesisOutputs.default(dof)`` for (2.113)/(2.116).
+
+        Returns
+        -------
+        list of Path
+            ``dynamics.py``, ``kinematics.py``, ``impact.py``, ``outputs.py`` (when
+            ``outputs`` is given) and ``model.tex`` (the matrices in LaTeX).
+        """
         folder = Path(folder)
         written = []
         sources = self.part_sources(cse=cse)
-        if outputs == "thesis" and self.dof in (3, 5) and self.coords == "shape":
-            from .outputs import thesis_outputs
-            outputs = thesis_outputs(self.dof)
-        if outputs is not None and not isinstance(outputs, str):
+        if outputs is not None:
             sources["outputs"] = self.outputs_source(outputs, cse=cse)
         for part, src in sources.items():
             path = folder / f"{prefix}{part}.py"
@@ -221,9 +233,8 @@ class SymbolicModel:
         """Compile with a parameter set (dict; missing c_i default to l_i/2; None
         takes the preset of this dof and convention).  Parameters are arguments of the
         generated code, so changing them never re-derives."""
-        from .numeric import NumericModel, ensure_generated
-        mods = ensure_generated(self.dof, self.coords, self.convention, self)
-        return NumericModel(mods, params)
+        from .numeric import PARTS, NumericModel
+        return NumericModel(codegen.cached_modules(self.key, PARTS, self.part_sources), params)
 
 
 def derive(dof, convention="physical", coords="shape"):
@@ -245,11 +256,7 @@ def derive(dof, convention="physical", coords="shape"):
     if model is None:
         model = SymbolicModel(dof, coords, convention)
         try:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            with open(tmp, "wb") as fh:
-                pickle.dump(model, fh)
-            tmp.replace(path)
+            codegen.write_atomic(path, pickle.dumps(model))
         except OSError:
             pass                # a read-only cache still works in memory
     _MEMORY[key] = model

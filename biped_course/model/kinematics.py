@@ -30,6 +30,8 @@ from functools import lru_cache
 import numpy as np
 import sympy as sp
 
+from ..errors import ModelError
+
 from .checks import COORDS, check_dof  # noqa: F401  (re-exported)
 
 
@@ -224,7 +226,7 @@ def _conversion_numeric(dof, source, target):
 def _convert(q, dof, source, target):
     q = np.asarray(q, dtype=float)
     if q.shape[-1:] != (dof,):
-        raise ValueError(f"q has length {q.shape[-1] if q.ndim else 0}, expected {dof} "
+        raise ModelError(f"q has length {q.shape[-1] if q.ndim else 0}, expected {dof} "
                          f"(one angle per link of the dof-{dof} model)")
     R, phi = _conversion_numeric(dof, source, target)
     return q @ R.T + phi

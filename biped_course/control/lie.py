@@ -12,13 +12,15 @@ The functions here are symbolic and generic: the caller supplies f, g and h (a
 pendulum, a cart-pole, the biped).  For the biped, :func:`biped_vector_fields` gives
 f and g of (2.109)-(2.110) with D^-1 kept as unknown functions, so nothing is ever
 inverted symbolically; the simulator evaluates the same quantities numerically
-(:mod:`biped_course.control`).
+(:mod:`biped_course.control.controller`).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import sympy as sp
+
+from ..errors import DesignError
 
 
 def _col(v):
@@ -84,7 +86,7 @@ def relative_degree(h, f, g, x, max_order=None):
                 break
             Lk = lie_derivative(Lk, f, x)
         else:
-            raise ValueError(f"output {i + 1} ({h[i]}) does not depend on the input within "
+            raise DesignError(f"output {i + 1} ({h[i]}) does not depend on the input within "
                              f"{max_order} derivatives: its relative degree is undefined")
     return RelativeDegree(r, sp.Matrix.vstack(*rows), sp.Matrix.vstack(*lfr))
 
@@ -95,7 +97,7 @@ def linear_replacement(r):
     ``r``: a list of relative degrees (or one int for a single output)."""
     r = [int(r)] if isinstance(r, (int, sp.Integer)) else [int(v) for v in r]
     if any(v < 1 for v in r):
-        raise ValueError(f"relative degrees must be >= 1, got {r}")
+        raise DesignError(f"relative degrees must be >= 1, got {r}")
     n, m = sum(r), len(r)
     Az, Bz, Cz = sp.zeros(n, n), sp.zeros(n, m), sp.zeros(m, n)
     start = 0

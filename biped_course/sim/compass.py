@@ -1,5 +1,5 @@
 """The passive compass gait on a slope (Goswami, Thuilot and Espiau 1998), built as a
-:class:`~biped_course.hybrid.HybridSystem`: the smallest impact walker, used to check
+:class:`~biped_course.sim.hybrid.HybridSystem`: the smallest impact walker, used to check
 the hybrid core and the Poincare analysis against published behaviour.
 
 State x = [theta_ns, theta_s, dtheta_ns, dtheta_s]: the swing (non-support) and
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import ModelError
 from .hybrid import HybridSystem
 
 #: Goswami et al. 1998's standard parameters
@@ -17,10 +18,32 @@ GOSWAMI = {"m": 5.0, "m_H": 10.0, "a": 0.5, "b": 0.5, "gamma": np.deg2rad(3.0), 
 
 
 def compass_gait(m=5.0, m_H=10.0, a=0.5, b=0.5, gamma=np.deg2rad(3.0), g=9.8):
-    """The compass gait as a HybridSystem, with ``step_length`` and ``energy``."""
+    """The compass gait as a :class:`~biped_course.sim.hybrid.HybridSystem`.
+
+    Parameters
+    ----------
+    m, m_H : float
+        Leg mass and hip mass [kg].
+    a, b : float
+        Distance of a leg's mass from the foot and from the hip [m] (l = a + b).
+    gamma : float
+        Slope [rad].
+    g : float
+        Gravity [m/s^2].
+
+    Returns
+    -------
+    HybridSystem
+        With ``step_length``; state x = [theta_ns, theta_s, dtheta_ns, dtheta_s].
+
+    Raises
+    ------
+    ModelError
+        For a mass or length that is not positive.
+    """
     for name, v in (("m", m), ("m_H", m_H), ("a", a), ("b", b)):
         if not v > 0:
-            raise ValueError(f"compass gait parameter {name}={v} must be positive")
+            raise ModelError(f"compass gait parameter {name}={v} must be positive")
     l = a + b
 
     def flow(t, x):
@@ -56,11 +79,12 @@ def compass_gait(m=5.0, m_H=10.0, a=0.5, b=0.5, gamma=np.deg2rad(3.0), g=9.8):
             return "fall"
         return None
 
-    sys = HybridSystem(flow, guard, reset, accept=accept, check=check, dead_time=0.05,
-                       t_max=3.0, method="DOP853", rtol=1e-11, atol=1e-12,
-                       name="compass gait")
-    sys.step_length = lambda x_event: float(2 * l * np.sin(abs(x_event[0] - x_event[1]) / 2))
-    return sys
+    def step_length(x_event):
+        return 2 * l * np.sin(abs(x_event[0] - x_event[1]) / 2)
+
+    return HybridSystem(flow, guard, reset, accept=accept, check=check,
+                        step_length=step_length, dead_time=0.05, t_max=3.0, method="DOP853",
+                        rtol=1e-11, atol=1e-12, name="compass gait")
 
 
 #: recomputed passive period-one gait (thesis-notes.md reference data)

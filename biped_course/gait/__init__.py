@@ -1,0 +1,19 @@
+"""The gait layer: one module per walker, and the registry that lists them.
+
+* :mod:`.walk3` -- the three-link biped with torso on Bezier virtual constraints;
+* :mod:`.rabbit5` -- RABBIT, five links, knee bent mid-swing;
+* :mod:`.thesis3`, :mod:`.thesis5` -- the thesis's own settings (2.113), (2.116).
+
+``build(name)`` gives a ready :class:`~biped_course.sim.walker.Walker`, ``walk(name,
+steps)`` walks it, ``find_gait(name)`` reproduces the search behind a gait, and
+``register(WalkerSpec(...))`` adds a walker (see the README, "Add a walker").
+
+May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
+:mod:`~biped_course.control` and :mod:`~biped_course.sim`.
+"""
+from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_gait, gait,
+                       names, on_constraints, register, spec, unregister, walk)
+from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
+
+__all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
+           "names", "on_constraints", "register", "spec", "unregister", "walk"]

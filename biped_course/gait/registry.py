@@ -1,0 +1,275 @@
+"""Walkers as plain data, and the registry that lists them.
+
+A walker is one module (:mod:`.walk3`, :mod:`.rabbit5`, :mod:`.thesis3`,
+:mod:`.thesis5`) that defines a :class:`WalkerSpec` and passes it to :func:`register`:
+the robot (dof, convention, link parameters), its outputs and their design
+parameters, the post-impact pose and initial state, the LQR weights, the knobs of the
+gait search, and what the dashboard offers for it.  The command line's ``--dof`` and
+``--gait`` choices, the dashboard's menus and the default gait of each model come from
+this registry, so a new walker is one new module and one :func:`register` call.
+"""
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+from ..control import lqr
+from ..control.outputs import OutputFamily, bezier
+from ..errors import WalkerError
+from ..model.loader import numeric_model
+from ..model.presets import PRESETS
+from ..sim.walker import Walker
+
+_REGISTRY: dict = {}
+
+
+@dataclass
+class WalkerSpec:
+    """Everything specific to one walker.
+
+    Attributes
+    ----------
+    name : str
+        The registry key ("walk3").
+    dof, convention : int, str
+        The model (shape coordinates): ``numeric_model(dof, params, convention=...)``.
+    params : dict or str
+        Link parameters, or the name of a preset of :mod:`biped_course.model.presets`.
+    how : str
+        One line: what the gait is and where it comes from.
+    outputs : callable
+        ``outputs(**design) -> OutputFamily``: the outputs for design parameters.
+    design : dict
+        The design parameters' values for this gait (keys are ``outputs``'s
+        arguments; ``theta_dot`` is the initial phase rate instead).
+    pose : callable, optional
+        ``pose(**design) ->`` the post-impact pose; with it the initial state is that
+        pose with a velocity on the constraints at phase rate ``design["theta_dot"]``.
+    q0, dq0 : list, optional
+        An explicit initial state (used when ``pose`` is None).
+    zmax, vmax : list
+        LQR bounds (2.131); ``K`` a fixed gain instead (e.g. the printed (2.134)).
+    u_max : float, optional
+        Torque saturation [N m].
+    impact_rule : {"crossing", "contact"}
+        See :class:`~biped_course.sim.walker.Walker`.
+    sliders : dict
+        Design key -> (label, min, max, step): the dashboard's sliders for it.
+    search : dict
+        The gait search's knobs: ``scan`` (the design key scanned), ``values``, ``warmup``.
+    gui_coords : {"shape", "relative"}
+        Coordinates of q0, dq0 in the dashboard (the thesis's GUI took dof 5 relative).
+    default : bool
+        The default walker of its (dof, convention).
+    """
+
+    name: str
+    dof: int
+    convention: str
+    params: object
+    how: str
+    outputs: Callable
+    design: dict = field(default_factory=dict)
+    pose: Callable = None
+    q0: list = None
+    dq0: list = None
+    zmax: list = None
+    vmax: list = None
+    K: list = None
+    u_max: float = None
+    impact_rule: str = "crossing"
+    sliders: dict = field(default_factory=dict)
+    search: dict = field(default_factory=dict)
+    gui_coords: str = "shape"
+    default: bool = False
+
+    def output_args(self, design):
+        """The design parameters that ``outputs`` takes (all but ``theta_dot``)."""
+        return {k: v for k, v in design.items() if k != "theta_dot"}
+
+    def gait(self, **design):
+        """The gait as plain data (a dict :func:`build` accepts), with design
+        parameters changed by keyword."""
+        d = {**self.design, **design}
+        unknown = set(design) - set(self.design)
+        if unknown:
+            raise WalkerError(f"walker {self.name!r} has no design parameter(s) "
+                              f"{sorted(unknown)}; it has {sorted(self.design)}")
+        out = self.outputs(**self.output_args(d))
+        if self.pose is not None:
+            q0 = np.asarray(self.pose(**self.output_args(d)), float)
+            dq0 = on_constraints(out, q0, d.get("theta_dot", 1.0))
+        else:
+            q0, dq0 = np.asarray(self.q0, float), np.asarray(self.dq0, float)
+        return {"name": self.name, "dof": self.dof, "convention": self.convention,
+                "params": copy.deepcopy(self.params), "outputs": out.to_data(),
+                "design": d, "zmax": self.zmax, "vmax": self.vmax, "K": self.K,
+                "u_max": self.u_max, "impact_rule": self.impact_rule,
+                "q0": q0.tolist(), "dq0": dq0.tolist(), "how": self.how}
+
+
+def register(spec):
+    """Add a walker to the registry (replacing one of the same name); returns it."""
+    if not isinstance(spec, WalkerSpec):
+        raise WalkerError(f"register() takes a WalkerSpec, not {type(spec).__name__}")
+    if spec.pose is None and (spec.q0 is None or spec.dq0 is None):
+        raise WalkerError(f"walker {spec.name!r} needs a pose function or q0 and dq0")
+    if spec.K is None and (spec.zmax is None or spec.vmax is None):
+        raise WalkerError(f"walker {spec.name!r} needs zmax and vmax, or a gain K")
+    _REGISTRY[spec.name] = spec
+    return spec
+
+
+def unregister(name):
+    """Remove a walker from the registry."""
+    _REGISTRY.pop(name, None)
+
+
+def spec(name):
+    """The :class:`WalkerSpec` registered as ``name``."""
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise WalkerError(f"unknown gait {name!r}: choose from {names()}") from None
+
+
+def names(dof=None):
+    """Registered walker names (of one dof), in registration order."""
+    return [n for n, s in _REGISTRY.items() if dof is None or s.dof == dof]
+
+
+def dofs():
+    """The dofs that have a walker, sorted."""
+    return sorted({s.dof for s in _REGISTRY.values()})
+
+
+def default_walker(dof, convention="physical"):
+    """The name of the default walker of a dof and convention: the one marked
+    ``default``, else the first registered; ``WalkerError`` when there is none."""
+    cands = [s for s in _REGISTRY.values() if s.dof == dof and s.convention == convention]
+    if not cands:
+        raise WalkerError(f"no walker for dof {dof} in the {convention} convention: "
+                          f"registered are {names()}")
+    return next((s for s in cands if s.default), cands[0]).name
+
+
+def on_constraints(out, q, theta_dot):
+    """A velocity on the constraint surface (H dq = 0) with phase rate theta_dot."""
+    A = np.vstack([out.H(q), out.c])
+    return np.linalg.solve(A, np.r_[np.zeros(out.m), theta_dot])
+
+
+def gait(name):
+    """The gait of a registered walker as plain data (a deep copy: edit it freely)."""
+    return spec(name).gait()
+
+
+def build(name_or_gait, **changes):
+    """A :class:`~biped_course.sim.walker.Walker` for a gait.
+
+    Parameters
+    ----------
+    name_or_gait : str or dict
+        A registered walker's name, or gait data (:func:`gait`).
+    **changes
+        Override gait entries: ``params``, ``u_max``, ``zmax``, ``vmax``, ``K`` ...
+        (with ``K=None`` the LQR gain is designed from zmax and vmax).
+
+    Returns
+    -------
+    Walker
+        With the gait data as ``walker.gait``.
+
+    Raises
+    ------
+    WalkerError
+        For an unknown name.
+    ModelError, DesignError
+        For parameters or outputs that do not fit.
+    """
+    g = gait(name_or_gait) if isinstance(name_or_gait, str) else copy.deepcopy(name_or_gait)
+    g.update(changes)
+    params = g["params"]
+    params = PRESETS[params]["params"] if isinstance(params, str) else params
+    model = numeric_model(g["dof"], params, coords="shape", convention=g["convention"])
+    out = OutputFamily.load(g["outputs"], g["dof"])
+    K = (np.asarray(g["K"], float) if g.get("K") is not None else
+         lqr.design(out.relative_degree, g["zmax"], g["vmax"]).K)
+    w = Walker(model, out, K, u_max=g.get("u_max"), impact_rule=g.get("impact_rule", "crossing"),
+               name=g.get("name", ""))
+    w.gait = g
+    return w
+
+
+def walk(name="walk3", steps=10, **kw):
+    """Walk a registered gait from its initial state: ``walk('rabbit5', 100)``."""
+    w = build(name)
+    return w.walk(steps, w.gait["q0"], w.gait["dq0"], **kw)
+
+
+def clearance(model, out, x_dead=0.0, samples=41):
+    """Lowest swing-foot height along the constraint surface for s in (0.05, 0.95)
+    while the foot is ahead of the dead zone (x > x_dead), and the profile (s, foot x,
+    foot y) -- a kinematic check, no simulation.  (A straight leg must scuff while the
+    legs pass each other; that part is the dead zone's.)"""
+    A = np.vstack([out.H0, out.c])
+    prof = []
+    for s in np.linspace(0, 1, samples):
+        th = out.theta_start + s * (out.theta_end - out.theta_start)
+        q = np.linalg.solve(A, np.r_[bezier(out.alpha, s)[0], th - out.theta0])
+        prof.append((s, *model.swing_foot(q)))
+    prof = np.array(prof)
+    inner = prof[(prof[:, 0] > 0.05) & (prof[:, 0] < 0.95) & (prof[:, 1] > x_dead)]
+    return (float(inner[:, 2].min()) if len(inner) else float("inf")), prof
+
+
+def find_gait(walker, values=None, warmup=20, **design):
+    """Reproduce the search behind a walker's gait (``walk3``, ``rabbit5``).
+
+    For each value of the scanned design parameter (the walker's ``search["scan"]``,
+    the torso lean for both): build the outputs, check the swing foot clears the
+    ground, walk ``warmup`` steps from a post-impact state on the constraints, then
+    find the period-one fixed point by Newton on the return map.
+
+    Parameters
+    ----------
+    walker : str or int
+        A walker name, or a dof (its default physical walker).
+    values : sequence of float, optional
+        The values scanned (default: the walker's ``search["values"]``).
+    warmup : int
+        Steps walked before Newton.
+    **design
+        Other design parameters changed.
+
+    Returns
+    -------
+    list of dict
+        One row per value: the value (under the scanned key), ``clearance``,
+        ``walked``, and where it walked ``fixed_point``, ``eigenvalues``,
+        ``spectral_radius``, ``period``, ``speed``; the most stable first.
+    """
+    from ..sim.poincare import fixed_point
+    name = default_walker(walker) if isinstance(walker, (int, np.integer)) else walker
+    sp_ = spec(name)
+    key = sp_.search.get("scan")
+    if key is None:
+        raise WalkerError(f"walker {name!r} has no gait search (search['scan'])")
+    values = sp_.search.get("values") if values is None else values
+    results = []
+    for v in values:
+        g = sp_.gait(**{**design, key: float(v)})
+        w = build(g)
+        low, _ = clearance(w.model, w.outputs, w.x_dead)
+        row = {key: float(v), "clearance": low}
+        r = w.walk(warmup, g["q0"], g["dq0"], progress=False)
+        row["walked"] = r.n_steps
+        if r.n_steps == warmup and low > -1e-9:
+            fp = fixed_point(w.hybrid_system(), r.x_final)
+            row.update(fixed_point=fp.x, eigenvalues=fp.eigenvalues,
+                       spectral_radius=fp.spectral_radius, period=fp.period, speed=fp.speed)
+        results.append(row)
+    return sorted(results, key=lambda r: r.get("spectral_radius", np.inf))

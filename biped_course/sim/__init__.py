@@ -1,0 +1,11 @@
+"""The simulation layer: hybrid systems, the walking simulator and Poincare analysis.
+
+Holds the generic :class:`~.hybrid.HybridSystem` (flow, guard, reset; RK4 or
+``solve_ivp`` with events, thesis fig. 2.2), the biped :class:`~.walker.Walker` (the
+thesis's TBiped, 3.3) with its compiled kernel (:mod:`.kernel`) and typed outcomes
+(:mod:`.outcomes`), the return map, fixed points and basins (:mod:`.poincare`, 3.5),
+and the passive compass gait (:mod:`.compass`) as the smallest example.
+
+May import: :mod:`biped_course.errors`, :mod:`~biped_course.model` and
+:mod:`~biped_course.control`.
+"""
