@@ -61,3 +61,8 @@ class ConvergenceError(BipedCourseError, RuntimeError):
 
 class WalkerError(BipedCourseError, ValueError):
     """An unknown walker name, or a walker module that is incomplete."""
+
+
+class CacheWarning(UserWarning):
+    """A disk-cache entry failed its check (or the cache folder cannot be written) and
+    was regenerated (or moved to a temporary folder)."""

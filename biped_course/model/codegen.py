@@ -9,11 +9,16 @@ loading a generated model never pays for it.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
 import sys
+import tempfile
+import warnings
 from pathlib import Path
+
+from ..errors import CacheWarning
 
 HEADER = '''"""{title}
 
@@ -98,6 +103,7 @@ def module_source(title, meta, functions, constants=None, what="codegen"):
 # ---------------------------------------------------------------------------
 # disk cache
 # ---------------------------------------------------------------------------
+@functools.lru_cache(maxsize=None)
 def source_hash():
     """Hash of the derivation code: every module of :mod:`biped_course.model`, so a
     cache entry is valid only for the code that wrote it (no hand-kept file list)."""
@@ -113,15 +119,35 @@ def model_key(dof, coords, convention):
     return f"dof{dof}_{coords}_{convention}"
 
 
+_ROOTS = {}
+
+
 def cache_root():
-    """``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``."""
-    root = os.environ.get("BIPED_COURSE_CACHE")
-    return Path(root) if root else Path.home() / ".cache" / "biped_course"
+    """``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``; when that folder cannot
+    be written (under a file, read-only), a folder in the system's temporary directory,
+    with one :class:`~biped_course.errors.CacheWarning`."""
+    wanted = os.environ.get("BIPED_COURSE_CACHE") or str(Path.home() / ".cache" / "biped_course")
+    if wanted not in _ROOTS:
+        root = Path(wanted)
+        try:
+            root.mkdir(parents=True, exist_ok=True)
+            probe = root / f".probe.{os.getpid()}"
+            probe.write_bytes(b"")
+            probe.unlink()
+        except OSError as exc:
+            fallback = Path(tempfile.gettempdir()) / f"biped_course-cache-{os.getuid()}"
+            fallback.mkdir(parents=True, exist_ok=True)
+            warnings.warn_explicit(
+                f"cannot write the model cache ({exc.strerror or exc}); using {fallback}",
+                CacheWarning, filename=wanted, lineno=0)
+            root = fallback
+        _ROOTS[wanted] = root
+    return _ROOTS[wanted]
 
 
 def cache_dir(key):
-    d = cache_root() / source_hash() / key
-    return d
+    """The folder of one cache entry: root / hash of the derivation code / key."""
+    return cache_root() / source_hash() / key
 
 
 def write_atomic(path, data):
@@ -140,18 +166,72 @@ def write_atomic(path, data):
         tmp.unlink(missing_ok=True)
 
 
+# Cache files carry the SHA-256 of their content on their first line, so an entry that
+# was edited, truncated or overwritten with garbage is recognized and rewritten.
+_STAMP = b"# biped_course-sha256: "
+
+
+def write_verified(path, data):
+    """Write ``data`` (str or bytes) atomically behind a first line with its SHA-256."""
+    raw = data.encode() if isinstance(data, str) else data
+    write_atomic(path, _STAMP + hashlib.sha256(raw).hexdigest().encode() + b"\n" + raw)
+
+
+def read_verified(path):
+    """The content (bytes) that :func:`write_verified` wrote, or None when the file is
+    missing or fails its check (edited, truncated, not ours)."""
+    try:
+        blob = Path(path).read_bytes()
+    except OSError:
+        return None
+    head, sep, raw = blob.partition(b"\n")
+    if not sep or not head.startswith(_STAMP):
+        return None
+    return raw if head[len(_STAMP):].decode(errors="replace") == hashlib.sha256(raw).hexdigest() \
+        else None
+
+
+def _stale(path, why):
+    warnings.warn_explicit(f"cache file failed its check ({why}); regenerating it",
+                           CacheWarning, filename=str(path), lineno=0)
+
+
+def load_verified_module(path, name, make_source):
+    """Import the generated module at ``path``, verified; when it is missing, fails its
+    check or fails to import, write ``make_source()`` there (one warning for a file
+    that was there but bad) and import that."""
+    path = Path(path)
+    problem = None
+    if read_verified(path) is None:
+        problem = "content changed" if path.exists() else None
+    else:
+        try:
+            return load_module(path, name)
+        except Exception as exc:            # noqa: BLE001  (garbage that hashed right)
+            problem = f"{type(exc).__name__}: {exc}"
+    if problem:
+        _stale(path, problem)
+    write_verified(path, make_source())
+    sys.modules.pop(name, None)
+    return load_module(path, name)
+
+
 def cached_modules(key, parts, make_sources):
     """The generated modules ``parts`` of cache entry ``key``, loaded from the disk
-    cache; when one is missing, ``make_sources()`` (a dict part -> source) writes them
-    first.  Returns a dict part -> module."""
+    cache and verified; a part that is missing or fails its check is written from
+    ``make_sources()`` (a dict part -> source, computed at most once).  Returns a dict
+    part -> module."""
     folder = cache_dir(key)
-    paths = {p: folder / f"{p}.py" for p in parts}
-    if not all(f.exists() for f in paths.values()):
-        for part, src in make_sources().items():
-            if part in paths:
-                write_atomic(paths[part], src)
-    return {p: load_module(f, f"biped_course_gen.{folder.parent.name}.{folder.name}.{p}")
-            for p, f in paths.items()}
+    made = {}
+
+    def source(part):
+        if not made:
+            made.update(make_sources())
+        return made[part]
+    return {p: load_verified_module(folder / f"{p}.py",
+                                    f"biped_course_gen.{folder.parent.name}.{folder.name}.{p}",
+                                    lambda p=p: source(p))
+            for p in parts}
 
 
 def load_module(path, name=None):
@@ -165,3 +245,30 @@ def load_module(path, name=None):
     spec.loader.exec_module(mod)
     sys.modules[name] = mod
     return mod
+
+
+def cache_info():
+    """What the cache holds: its root, and per entry (hash folder / model) the files
+    and their total size.  Returns a dict."""
+    root = cache_root()
+    entries = []
+    for code in sorted(p for p in root.iterdir() if p.is_dir()) if root.exists() else []:
+        for entry in sorted(p for p in code.iterdir() if p.is_dir()):
+            files = [f for f in entry.rglob("*") if f.is_file()]
+            entries.append({"code": code.name, "model": entry.name, "files": len(files),
+                            "bytes": sum(f.stat().st_size for f in files),
+                            "current": code.name == source_hash()})
+    return {"root": str(root), "code": source_hash(), "entries": entries}
+
+
+def clear_cache():
+    """Empty the cache: remove every entry folder under the root (only folders named
+    by a code hash, nothing else that may live there).  Returns the count removed."""
+    import shutil
+    root = cache_root()
+    n = 0
+    for code in list(root.iterdir()) if root.exists() else []:
+        if code.is_dir() and len(code.name) == 12 and all(c in "0123456789abcdef" for c in code.name):
+            shutil.rmtree(code)
+            n += 1
+    return n

@@ -247,17 +247,19 @@ def derive(dof, convention="physical", coords="shape"):
         return _MEMORY[key]
     path = codegen.cache_dir(key) / "symbolic.pkl"
     model = None
-    if path.exists():
+    raw = codegen.read_verified(path)
+    if raw is not None:
         try:
-            with open(path, "rb") as fh:
-                model = pickle.load(fh)
-        except Exception:       # a stale or broken cache entry: derive again
+            model = pickle.loads(raw)
+        except Exception:       # noqa: BLE001  (an entry of other code: derive again)
             model = None
     if model is None:
+        if path.exists():
+            codegen._stale(path, "content changed or unreadable")
         model = SymbolicModel(dof, coords, convention)
         try:
-            codegen.write_atomic(path, pickle.dumps(model))
+            codegen.write_verified(path, pickle.dumps(model))
         except OSError:
-            pass                # a read-only cache still works in memory
+            pass                # a full or read-only disk: the model still works in memory
     _MEMORY[key] = model
     return model
