@@ -18,20 +18,40 @@ class BipedCourseError(Exception):
 
 
 class ModelError(BipedCourseError, ValueError):
-    """A model that cannot be built: an unsupported dof, coordinates or convention,
-    a parameter that is unknown, missing or not physical (a negative mass), or a
-    state of the wrong length or with NaN in it."""
+    """A model that cannot be built, or a state it cannot take.
+
+    Raised for an unsupported dof, coordinates or convention, a parameter that is
+    unknown, missing or not physical (a negative mass), or a state of the wrong
+    length or with NaN in it.
+    """
 
 
 class DesignError(BipedCourseError, ValueError):
-    """A controller that cannot be designed: outputs that do not fit the model,
-    weights that are not positive, a gain of the wrong shape."""
+    """A controller that cannot be designed.
+
+    Raised for outputs that do not fit the model, weights that are not positive, or a
+    gain of the wrong shape.
+    """
 
 
 class SingularDecouplingError(DesignError):
-    """The decoupling matrix L_g L_f h is singular: input-output linearization fails
-    there (2.107).  Carries the state ``q``, ``dq``, the condition number ``cond`` and
-    the time ``t`` where it happened."""
+    """The decoupling matrix L_g L_f h is singular.
+
+    Input-output linearization fails there (2.107).  The exception carries the state
+    ``q``, ``dq``, the condition number ``cond`` and the time ``t`` where it happened,
+    as attributes of the same names.
+
+    Parameters
+    ----------
+    q : array_like
+        Configuration where the matrix is singular [rad].
+    dq : array_like
+        Velocities at that point [rad/s].
+    cond : float
+        Condition number of the decoupling matrix there.
+    t : float, optional
+        Simulation time when it happened [s]; None if not known.
+    """
 
     def __init__(self, q, dq, cond, t=None):
         self.q, self.dq, self.cond, self.t = np.asarray(q), np.asarray(dq), cond, t
@@ -43,8 +63,11 @@ class SingularDecouplingError(DesignError):
 
 
 class SimulationError(BipedCourseError, ValueError):
-    """Simulation settings that cannot work: a sampling period or step time that is
-    not positive, an unknown integrator, no initial state."""
+    """Simulation settings that cannot work.
+
+    Raised for a sampling period or step time that is not positive, an unknown
+    integrator, or no initial state.
+    """
 
 
 class IntegratorStepError(SimulationError):

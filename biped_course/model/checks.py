@@ -45,7 +45,24 @@ def check_dof(dof, coords="relative"):
 
 
 def check_convention(convention):
-    """Return ``convention`` if it is "physical" or "thesis"; else raise ``ModelError``."""
+    """Validate a model convention.
+
+    Parameters
+    ----------
+    convention : {"physical", "thesis"}
+        The rigid-body model, or the one that reproduces the thesis's printed
+        matrices.
+
+    Returns
+    -------
+    str
+        ``convention`` itself.
+
+    Raises
+    ------
+    ModelError
+        If ``convention`` is neither "physical" nor "thesis".
+    """
     if convention not in CONVENTIONS:
         raise ModelError(f"unsupported convention {convention!r}: use one of {CONVENTIONS}")
     return convention

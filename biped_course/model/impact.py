@@ -20,8 +20,22 @@ from ..errors import ModelError
 
 
 def extended_model(sw):
-    """D_I, C_I, G_I, B_I (2.76)-(2.95) and the swing-foot Jacobian, from the dict of
-    :func:`lagrange.swing_model`.  Coordinates q_I = [q; x; y]."""
+    """Build the extended model D_I, C_I, G_I, B_I (2.76)-(2.95) and the foot Jacobian.
+
+    The coordinates are q_I = [q; x; y], with (x, y) the stance-foot position.
+
+    Parameters
+    ----------
+    sw : dict
+        The swing model, as returned by :func:`lagrange.swing_model`.
+
+    Returns
+    -------
+    dict
+        ``qI``, ``dqI`` (extended coordinates and velocities), ``Di``, ``Ci``, ``Gi``,
+        ``Bi`` (the extended model), ``p_end`` (swing-foot position), ``J_end`` (its
+        Jacobian d p_end / d q_I (2.61)), ``Q``, ``Pi`` (the relabelling), all sympy.
+    """
     import sympy as sp
 
     from .kinematics import relabelling
@@ -53,7 +67,19 @@ class ImpactResult(tuple):
     ``q``, ``dq``: the state after the impact *and* the relabelling (2.71)-(2.72).
     ``F``: the impulse [F_x, F_y] of the ground on the landing foot (N s) (2.66).
     ``dq_extended``: qd_I^+ in the pre-impact labels, [qd; xd; yd] (the old stance
-    foot's take-off velocity in the last two entries)."""
+    foot's take-off velocity in the last two entries).
+
+    Parameters
+    ----------
+    q : ndarray
+        Post-impact configuration, relabelled [rad].
+    dq : ndarray
+        Post-impact velocities, relabelled [rad/s].
+    F : ndarray
+        Impulse [F_x, F_y] of the ground on the landing foot [N s].
+    dq_extended : ndarray
+        qd_I^+ in the pre-impact labels, [qd; xd; yd].
+    """
 
     def __new__(cls, q, dq, F, dq_extended):
         obj = super().__new__(cls, (q, dq, F))
@@ -75,8 +101,34 @@ class ImpactResult(tuple):
 def solve_impact(DI, J, dq, Q, Pi, q):
     """One linear solve of (2.66), then the relabelling (2.71)-(2.72).
 
-    ``DI`` (n+2 x n+2) and ``J`` (2 x n+2) evaluated at the pre-impact q; ``dq`` the
-    pre-impact joint velocity (the stance foot is still, so qd_I- = [dq; 0; 0])."""
+    Parameters
+    ----------
+    DI : ndarray, shape (n+2, n+2)
+        Extended mass matrix at the pre-impact q.
+    J : ndarray, shape (2, n+2)
+        Swing-foot Jacobian at the pre-impact q.
+    dq : ndarray, shape (n,)
+        Pre-impact joint velocities [rad/s] (the stance foot is still, so
+        qd_I- = [dq; 0; 0]).
+    Q : ndarray, shape (n, n)
+        Relabelling matrix (2.71).
+    Pi : ndarray, shape (n,)
+        Relabelling offset [rad].
+    q : ndarray, shape (n,)
+        Pre-impact configuration [rad].
+
+    Returns
+    -------
+    ImpactResult
+        Post-impact ``q``, ``dq`` (relabelled), the impulse ``F`` [N s] and
+        ``dq_extended``.
+
+    Raises
+    ------
+    ModelError
+        If the system (2.66) is singular at this pose (the swing foot's Jacobian
+        has lost rank).
+    """
     n = len(dq)
     N = n + 2
     dqI = np.zeros(N)

@@ -13,8 +13,24 @@ from .numeric import PARTS, NumericModel
 
 
 def ensure_generated(dof, coords, convention):
-    """The generated modules (dynamics, kinematics, impact) of a model, as a dict
-    part -> module, derived and written to the disk cache first when missing.
+    """Load the generated modules of a model, generating them first if missing.
+
+    On a cache miss the model is derived with sympy and its modules are written to
+    the disk cache first.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinates of the model.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    dict
+        Part name (dynamics, kinematics, impact) -> imported module.
 
     Raises
     ------

@@ -93,12 +93,42 @@ _DEFAULTS = {(3, "thesis"): "thesis3", (3, "physical"): "physical3",
 
 
 def default_preset(dof, convention="physical"):
-    """The name of the default preset of a dof and convention (None if there is none)."""
+    """Name the default preset of a dof and convention.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    str or None
+        The preset's key in :data:`PRESETS`, or None if there is none.
+    """
     return _DEFAULTS.get((dof, convention))
 
 
 def preset(name):
-    """A deep copy of the named preset (edit it freely)."""
+    """Return a deep copy of the named preset (edit it freely).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS`.
+
+    Returns
+    -------
+    dict
+        The preset: ``dof``, ``convention``, ``coords``, ``params``, ``source``, and
+        ``q0``, ``dq0`` where published.
+
+    Raises
+    ------
+    ModelError
+        For an unknown preset name.
+    """
     try:
         return copy.deepcopy(PRESETS[name])
     except KeyError:
@@ -110,7 +140,21 @@ def default_params(dof, convention="physical"):
 
     dof 3 and 5 use the presets above.  Any other dof gets a generic walker: legs of
     total length 1 m split into equal segments of 5/k kg each (k segments a leg),
-    uniform rods (J = m l^2 / 12, CoM mid-link), and for odd dof a 0.5 m, 10 kg torso."""
+    uniform rods (J = m l^2 / 12, CoM mid-link), and for odd dof a 0.5 m, 10 kg torso.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention; the thesis convention has fewer parameters (no c_i).
+
+    Returns
+    -------
+    dict
+        Parameter name -> value: lengths [m], masses [kg], inertias [kg m^2],
+        centre-of-mass distances [m], and g [m/s^2].
+    """
     name = _DEFAULTS.get((dof, convention))
     if name is not None:
         return dict(PRESETS[name]["params"])

@@ -11,8 +11,26 @@ import sympy as sp
 
 
 def lagranges_method_model(dof):
-    """Relative (DH) coordinates, physical convention.  Returns (q, dq, params,
-    mass_matrix, forcing) with M qdd = forcing for zero input torques."""
+    """Derive the swing model independently with ``LagrangesMethod``.
+
+    The model uses relative (DH) coordinates and the physical convention.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+
+    Returns
+    -------
+    q, dq : list of sympy.Function
+        Generalized coordinates [rad] and their time derivatives [rad/s].
+    params : dict
+        Parameter name (``l1``, ``m1``, ``J1``, ``c1``, ..., ``g``) -> sympy symbol.
+    mass_matrix : sympy.Matrix
+        The mass matrix M.
+    forcing : sympy.Matrix
+        The forcing vector, with M qdd = forcing for zero input torques.
+    """
     from sympy.physics.mechanics import (LagrangesMethod, Lagrangian, Point, ReferenceFrame,
                                          RigidBody, dynamicsymbols, inertia)
     n = dof
