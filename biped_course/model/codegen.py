@@ -38,12 +38,28 @@ def _printer():
 
 
 def function_source(name, args, outputs, doc="", cse=True):
-    """Source of ``def name(*args)`` returning numpy arrays.
+    """Write the source of ``def name(*args)`` returning numpy arrays.
 
-    args: list of (argument name, list of sympy symbols it unpacks into).
-    outputs: list of (shape, flat list of expressions); one output returns an array,
-    several return a tuple.  ``cse=False`` writes every expression in full (the
-    baseline the benchmark compares against)."""
+    Parameters
+    ----------
+    name : str
+        Name of the generated function.
+    args : list of (str, list of sympy.Symbol)
+        Each argument's name and the symbols it unpacks into.
+    outputs : list of (tuple, list of sympy.Expr)
+        Each output's shape and its flat list of expressions; one output returns an
+        array, several return a tuple.
+    doc : str, optional
+        Docstring of the generated function (none when empty).
+    cse : bool, optional
+        Eliminate common subexpressions; ``cse=False`` writes every expression in
+        full (the baseline the benchmark compares against).
+
+    Returns
+    -------
+    str
+        The function's source, ending with a newline.
+    """
     import sympy as sp
     pr = _printer()
     flat = [sp.sympify(e) for _, exprs in outputs for e in exprs]
@@ -79,7 +95,22 @@ def function_source(name, args, outputs, doc="", cse=True):
 
 
 def matrix_output(M, symmetric=False):
-    """(shape, flat entries) of a sympy Matrix for :func:`function_source`."""
+    """Flatten a sympy Matrix into an output of :func:`function_source`.
+
+    Parameters
+    ----------
+    M : sympy.Matrix
+        The matrix; a single column becomes a vector.
+    symmetric : bool, optional
+        Unused; kept for the callers' signature.
+
+    Returns
+    -------
+    shape : tuple of int
+        ``(rows,)`` for a column, else ``(rows, cols)``.
+    entries : list of sympy.Expr
+        The entries in row-major order.
+    """
     r, c = M.shape
     if c == 1:
         return ((r,), list(M))
@@ -87,7 +118,26 @@ def matrix_output(M, symmetric=False):
 
 
 def module_source(title, meta, functions, constants=None, what="codegen"):
-    """Assemble a module: header, constants (numpy arrays) and function sources."""
+    """Assemble a module: header, constants (numpy arrays) and function sources.
+
+    Parameters
+    ----------
+    title : str
+        First line of the module's docstring.
+    meta : dict
+        ``dof``, ``coords``, ``convention`` and ``param_names`` for the header.
+    functions : list of str
+        Function sources, as written by :func:`function_source`.
+    constants : dict, optional
+        Name -> nested list of floats, written as numpy arrays.
+    what : str, optional
+        What generated the module, named in its docstring.
+
+    Returns
+    -------
+    str
+        The module's source.
+    """
     out = [HEADER.format(title=title, what=what, **meta)]
     for name, value in (constants or {}).items():
         out.append(f"{name} = np.array({value!r}, dtype=float)\n")
@@ -99,8 +149,16 @@ def module_source(title, meta, functions, constants=None, what="codegen"):
 # disk cache
 # ---------------------------------------------------------------------------
 def source_hash():
-    """Hash of the derivation code: every module of :mod:`biped_course.model`, so a
-    cache entry is valid only for the code that wrote it (no hand-kept file list)."""
+    """Hash the derivation code: every module of :mod:`biped_course.model`.
+
+    A cache entry is thus valid only for the code that wrote it (no hand-kept file
+    list).
+
+    Returns
+    -------
+    str
+        The first 12 hex digits of the SHA-1 of the modules' names and contents.
+    """
     h = hashlib.sha1()
     for f in sorted(Path(__file__).parent.glob("*.py")):
         h.update(f.name.encode())
@@ -109,24 +167,67 @@ def source_hash():
 
 
 def model_key(dof, coords, convention):
-    """The cache folder name of one model."""
+    """Name the cache folder of one model.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinates of the model.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    str
+        ``"dof{dof}_{coords}_{convention}"``.
+    """
     return f"dof{dof}_{coords}_{convention}"
 
 
 def cache_root():
-    """``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``."""
+    """Locate the root of the disk cache.
+
+    Returns
+    -------
+    pathlib.Path
+        ``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``.
+    """
     root = os.environ.get("BIPED_COURSE_CACHE")
     return Path(root) if root else Path.home() / ".cache" / "biped_course"
 
 
 def cache_dir(key):
+    """Locate the cache folder of one model for the current derivation code.
+
+    Parameters
+    ----------
+    key : str
+        The model's folder name, from :func:`model_key`.
+
+    Returns
+    -------
+    pathlib.Path
+        ``cache_root() / source_hash() / key`` (not created here).
+    """
     d = cache_root() / source_hash() / key
     return d
 
 
 def write_atomic(path, data):
-    """Write ``data`` (str or bytes) to ``path`` through a temporary file and a rename,
-    so a reader never sees half a file; the temporary file is removed on failure."""
+    """Write a file through a temporary file and a rename.
+
+    A reader never sees half a file; the temporary file is removed on failure.  The
+    parent folder is created if needed.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Destination file.
+    data : str or bytes
+        Contents; bytes are written as they are, str as text.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + f".{os.getpid()}.tmp")
@@ -141,9 +242,23 @@ def write_atomic(path, data):
 
 
 def cached_modules(key, parts, make_sources):
-    """The generated modules ``parts`` of cache entry ``key``, loaded from the disk
-    cache; when one is missing, ``make_sources()`` (a dict part -> source) writes them
-    first.  Returns a dict part -> module."""
+    """Load the generated modules of a cache entry, writing them first if missing.
+
+    Parameters
+    ----------
+    key : str
+        The cache entry (a model's folder name, from :func:`model_key`).
+    parts : iterable of str
+        Names of the modules to load.
+    make_sources : callable
+        Called without arguments when a module is missing; returns a dict
+        part -> source, which is written to the cache.
+
+    Returns
+    -------
+    dict
+        Part -> imported module.
+    """
     folder = cache_dir(key)
     paths = {p: folder / f"{p}.py" for p in parts}
     if not all(f.exists() for f in paths.values()):
@@ -155,7 +270,23 @@ def cached_modules(key, parts, make_sources):
 
 
 def load_module(path, name=None):
-    """Import a generated module from a file."""
+    """Import a generated module from a file.
+
+    A module already imported from the same file is reused.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The module's file.
+    name : str, optional
+        Name to register it under in ``sys.modules``; by default one derived from
+        the file's folder and stem.
+
+    Returns
+    -------
+    module
+        The imported module.
+    """
     path = Path(path)
     name = name or f"biped_course_generated.{path.parent.name}.{path.stem}"
     if name in sys.modules and getattr(sys.modules[name], "__file__", None) == str(path):

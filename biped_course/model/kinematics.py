@@ -39,7 +39,24 @@ from .checks import COORDS, check_dof  # noqa: F401  (re-exported)
 # Denavit-Hartenberg (2.15)-(2.21)
 # ---------------------------------------------------------------------------
 def dh(a, alpha, d, theta):
-    """DH transform H = Rot_z(theta) Trans(0,0,d) Trans(a,0,0) Rot_x(alpha)  (2.15)-(2.16)."""
+    """DH transform H = Rot_z(theta) Trans(0,0,d) Trans(a,0,0) Rot_x(alpha)  (2.15)-(2.16).
+
+    Parameters
+    ----------
+    a : sympy.Expr or float
+        Link length along the new x axis [m].
+    alpha : sympy.Expr or float
+        Twist about the new x axis [rad].
+    d : sympy.Expr or float
+        Offset along the old z axis [m].
+    theta : sympy.Expr or float
+        Joint angle about the old z axis [rad].
+
+    Returns
+    -------
+    sympy.Matrix, shape (4, 4)
+        The homogeneous transform.
+    """
     ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
     return sp.Matrix([[ct, -st * ca, st * sa, a * ct],
                       [st, ct * ca, -ct * sa, a * st],
@@ -48,9 +65,22 @@ def dh(a, alpha, d, theta):
 
 
 def dh_chain(lengths, angles):
-    """Homogeneous transforms H_1..H_n of a planar DH chain (table 2.3: a_i = l_i,
-    alpha_i = d_i = 0, theta_i = q_i), H_0 = E_4 (2.17), (2.19).  Returns the list
-    [H_0, H_1, ..., H_n]; the endpoint p_i is H_i [0 0 0 1]' (2.20)-(2.21)."""
+    """Chain the homogeneous transforms of a planar DH chain (2.17), (2.19).
+
+    Table 2.3: a_i = l_i, alpha_i = d_i = 0, theta_i = q_i, and H_0 = E_4.
+
+    Parameters
+    ----------
+    lengths : sequence of sympy.Expr
+        Link lengths l_1..l_n [m].
+    angles : sequence of sympy.Expr
+        Joint angles q_1..q_n [rad].
+
+    Returns
+    -------
+    list of sympy.Matrix
+        [H_0, H_1, ..., H_n]; the endpoint p_i is H_i [0 0 0 1]' (2.20)-(2.21).
+    """
     H = [sp.eye(4)]
     for a, th in zip(lengths, angles):
         H.append(H[-1] * dh(a, 0, 0, th))
@@ -62,7 +92,23 @@ def dh_chain(lengths, angles):
 # ---------------------------------------------------------------------------
 @dataclass
 class Link:
-    """One rigid link.  ``psi`` is its hip-outward orientation (clockwise from up)."""
+    """One rigid link.  ``psi`` is its hip-outward orientation (clockwise from up).
+
+    Parameters
+    ----------
+    index : int
+        1..n, the thesis's link order.
+    name : str
+        Human-readable name ("stance shin", "torso", ...).
+    role : {"stance", "swing", "torso"}
+        Which part of the walker the link belongs to.
+    psi : sympy.Expr
+        Orientation [rad], linear in q.
+    base : int
+        Point index of the hip-side end.
+    tip : int
+        Point index of the far end.
+    """
     index: int          # 1..n, the thesis's link order
     name: str
     role: str           # 'stance', 'swing' or 'torso'
@@ -73,7 +119,29 @@ class Link:
 
 @dataclass
 class Chain:
-    """The kinematic skeleton of a walker in one coordinate system."""
+    """The kinematic skeleton of a walker in one coordinate system.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinate system.
+    q : sympy.Matrix
+        Generalized coordinates q1..qn.
+    links : list of Link
+        The links in the thesis's order.
+    k : int
+        Links per leg.
+    torso : bool
+        Whether the walker has a torso (odd dof).
+    hip : int
+        Point index of the hip.
+    swing_foot : int
+        Point index of the swing foot.
+    point_names : list of str, optional
+        Names of the points p0..pn.
+    """
     dof: int
     coords: str
     q: sp.Matrix
@@ -89,15 +157,30 @@ class Chain:
         return sp.Matrix([lk.psi for lk in self.links])
 
     def psi_linear(self):
-        """psi = A q + b, returned as (A, b) with sympy entries."""
+        """Split the link orientations into their linear form psi = A q + b.
+
+        Returns
+        -------
+        A : sympy.Matrix, shape (n, n)
+            d psi / d q.
+        b : sympy.Matrix, shape (n, 1)
+            The constant part [rad].
+        """
         psi = self.psi
         A = psi.jacobian(self.q)
         b = sp.expand(psi - A * self.q)
         return A, b
 
     def mirror(self):
-        """sigma[i] = index (0-based) of the old link that becomes new link i after the
-        legs swap at impact: the stance leg's links become the swing leg's, mirrored."""
+        """Map each link to the one it becomes when the legs swap at impact.
+
+        The stance leg's links become the swing leg's, mirrored; the torso stays.
+
+        Returns
+        -------
+        list of int
+            sigma[i] = index (0-based) of the old link that becomes new link i.
+        """
         nl = 2 * self.k
         return [nl - 1 - i for i in range(nl)] + ([nl] if self.torso else [])
 
@@ -127,7 +210,25 @@ def _point_names(k, torso):
 
 @lru_cache(maxsize=None)
 def chain(dof, coords="shape"):
-    """Build the :class:`Chain` for ``dof`` links in ``coords``."""
+    """Build the :class:`Chain` for ``dof`` links in ``coords``.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Shape coordinates (2.22)-(2.24) or the DH relative chain (2.15)-(2.21).
+
+    Returns
+    -------
+    Chain
+        The skeleton (cached: do not modify it).
+
+    Raises
+    ------
+    ModelError
+        For an unsupported dof / coords pair (from :func:`check_dof`).
+    """
     n = check_dof(dof, coords)
     q = sp.Matrix(sp.symbols(f"q1:{n + 1}"))
     torso = n % 2 == 1
@@ -165,14 +266,38 @@ def chain(dof, coords="shape"):
 
 
 def unit(psi):
-    """u(psi) = [sin psi, cos psi]: unit vector at angle psi clockwise from up."""
+    """u(psi) = [sin psi, cos psi]: unit vector at angle psi clockwise from up.
+
+    Parameters
+    ----------
+    psi : sympy.Expr
+        Orientation [rad].
+
+    Returns
+    -------
+    sympy.Matrix, shape (2, 1)
+        The unit vector.
+    """
     return sp.Matrix([sp.sin(psi), sp.cos(psi)])
 
 
 def point_terms(ch, lengths):
     """Endpoints p_0..p_n as lists of terms (coef, psi) meaning sum coef * u(psi).
 
-    ``lengths[i]`` is link i+1's length symbol.  p0 is the origin (2.20)."""
+    p0 is the origin (2.20).
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton.
+    lengths : sequence of sympy.Expr
+        ``lengths[i]`` is link i+1's length symbol [m].
+
+    Returns
+    -------
+    list of list of (sympy.Expr, sympy.Expr)
+        For each point p_0..p_n, its terms (coef, psi).
+    """
     pts = [None] * (ch.dof + 1)
     pts[0] = []
     for lk in ch.links:
@@ -185,7 +310,18 @@ def point_terms(ch, lengths):
 
 
 def terms_to_vec(terms):
-    """[x, y] of sum coef * u(psi)."""
+    """Sum a list of terms into a vector: [x, y] of sum coef * u(psi).
+
+    Parameters
+    ----------
+    terms : list of (sympy.Expr, sympy.Expr)
+        Terms (coef, psi), as from :func:`point_terms`.
+
+    Returns
+    -------
+    sympy.Matrix, shape (2, 1)
+        The position [x, y] [m].
+    """
     v = sp.zeros(2, 1)
     for c, psi in terms:
         v += c * unit(psi)
@@ -207,7 +343,22 @@ def conversion(dof, source="shape", target="relative"):
 
     For dof 5, shape -> relative is the thesis's (2.25)-(2.26); see the notes for the
     sign of R[3, 3] (the printed +1 contradicts (2.24), which needs -1).  Constants are
-    wrapped into (-pi, pi]."""
+    wrapped into (-pi, pi].
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    source, target : {"shape", "relative"}
+        Coordinate systems to convert from and to.
+
+    Returns
+    -------
+    R : sympy.Matrix, shape (dof, dof)
+        The linear part.
+    phi : sympy.Matrix, shape (dof, 1)
+        The constant part [rad].
+    """
     cs, ct = chain(dof, source), chain(dof, target)
     As, bs = cs.psi_linear()
     At, bt = ct.psi_linear()
@@ -233,7 +384,25 @@ def _convert(q, dof, source, target):
 
 
 def shape2rel(q, dof=None):
-    """Shape coordinates -> relative (DH) coordinates, q_rel = R q_shape + phi (2.25)."""
+    """Shape coordinates -> relative (DH) coordinates, q_rel = R q_shape + phi (2.25).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., dof)
+        Shape coordinates [rad]; leading axes are kept.
+    dof : int, optional
+        Number of links; by default the length of ``q``'s last axis.
+
+    Returns
+    -------
+    ndarray, shape (..., dof)
+        Relative coordinates [rad].
+
+    Raises
+    ------
+    ModelError
+        For a dof without shape coordinates, or ``q`` of the wrong length.
+    """
     q = np.asarray(q, dtype=float)
     dof = q.shape[-1] if dof is None else dof
     check_dof(dof, "shape")
@@ -241,7 +410,25 @@ def shape2rel(q, dof=None):
 
 
 def rel2shape(q, dof=None):
-    """Relative (DH) coordinates -> shape coordinates, the inverse of (2.25)."""
+    """Relative (DH) coordinates -> shape coordinates, the inverse of (2.25).
+
+    Parameters
+    ----------
+    q : array_like, shape (..., dof)
+        Relative coordinates [rad]; leading axes are kept.
+    dof : int, optional
+        Number of links; by default the length of ``q``'s last axis.
+
+    Returns
+    -------
+    ndarray, shape (..., dof)
+        Shape coordinates [rad].
+
+    Raises
+    ------
+    ModelError
+        For a dof without shape coordinates, or ``q`` of the wrong length.
+    """
     q = np.asarray(q, dtype=float)
     dof = q.shape[-1] if dof is None else dof
     check_dof(dof, "shape")
@@ -249,7 +436,22 @@ def rel2shape(q, dof=None):
 
 
 def convert_velocity(dq, dof, source, target):
-    """Velocities convert with R alone: dq_target = R dq_source."""
+    """Velocities convert with R alone: dq_target = R dq_source.
+
+    Parameters
+    ----------
+    dq : array_like, shape (..., dof)
+        Velocities in ``source`` coordinates [rad/s].
+    dof : int
+        Number of links.
+    source, target : {"shape", "relative"}
+        Coordinate systems to convert from and to.
+
+    Returns
+    -------
+    ndarray, shape (..., dof)
+        Velocities in ``target`` coordinates [rad/s].
+    """
     R, _ = _conversion_numeric(dof, source, target)
     return np.asarray(dq, dtype=float) @ R.T
 
@@ -262,7 +464,22 @@ def relabelling(dof, coords="shape"):
     """(Q, Pi) of q+ = Q q- + Pi, dq+ = Q dq- (2.71)-(2.72).
 
     The legs swap roles: the new link i has the orientation the old link sigma(i) had.
-    In shape coordinates Q reverses the leg coordinates and Pi = 0 (2.73)-(2.74)."""
+    In shape coordinates Q reverses the leg coordinates and Pi = 0 (2.73)-(2.74).
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinate system.
+
+    Returns
+    -------
+    Q : sympy.Matrix, shape (dof, dof)
+        The relabelling matrix.
+    Pi : sympy.Matrix, shape (dof, 1)
+        The offset [rad], wrapped into (-pi, pi].
+    """
     ch = chain(dof, coords)
     A, b = ch.psi_linear()
     sig = ch.mirror()
