@@ -24,7 +24,25 @@ def parameter_symbols(dof, convention="physical"):
 
     physical: l_i, m_i, J_i, c_i for every link, and g.
     thesis: the thesis writes every leg segment with link 1's l1, m1, J1 (2.36)-(2.48),
-    so only l1, m1, J1, the torso's l_n, m_n, J_n (odd dof) and g exist."""
+    so only l1, m1, J1, the torso's l_n, m_n, J_n (odd dof) and g exist.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    dict
+        Parameter name -> ``sympy.Symbol`` (positive), in the model's order.
+
+    Raises
+    ------
+    ModelError
+        For an unknown convention.
+    """
     check_convention(convention)
     names = []
     if convention == "physical":
@@ -54,7 +72,26 @@ def com_terms(ch, P, convention):
     """Centres of mass as term lists.
 
     physical: at c_i from the link's hip-side joint, along the link.
-    thesis: at p_i / 2, half the endpoint's position vector (errata 1)."""
+    thesis: at p_i / 2, half the endpoint's position vector (errata 1).
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    P : dict
+        Parameter name -> symbol, from :func:`parameter_symbols`.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    pts : list of list of (sympy.Expr, sympy.Expr)
+        The points p_0..p_n as term lists (:func:`kinematics.point_terms`).
+    coms : list of list of (sympy.Expr, sympy.Expr)
+        Each link's centre of mass as a term list.
+    syms : list of tuple
+        Each link's (l, m, J, c) symbols; c is None in the thesis convention.
+    """
     syms = _link_symbols(ch, P, convention)
     pts = point_terms(ch, [s[0] for s in syms])
     out = []
@@ -93,8 +130,29 @@ def _translation_dot(col, axis):
 
 
 def mass_matrix(ch, coms, syms, convention, extended=False):
-    """D(q) (2.30), or D_I(q_I) of the model extended by the stance-foot position
-    (2.51), assembled as sum m_i Jv_i' Jv_i + rotational part."""
+    """Assemble the mass matrix D(q) (2.30), or the extended D_I(q_I) (2.51).
+
+    The matrix is sum m_i Jv_i' Jv_i plus the rotational part; the extended one adds
+    the stance-foot position [x, y] as two last coordinates.
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    coms : list of list of (sympy.Expr, sympy.Expr)
+        Centres of mass as term lists (:func:`com_terms`).
+    syms : list of tuple
+        Each link's (l, m, J, c) symbols.
+    convention : {"physical", "thesis"}
+        Model convention.
+    extended : bool, optional
+        Build D_I of the model extended by the stance-foot position.
+
+    Returns
+    -------
+    sympy.Matrix
+        D, shape (n, n), or D_I, shape (n+2, n+2); symmetric.
+    """
     n = ch.dof
     N = n + 2 if extended else n
     D = sp.zeros(N, N)
@@ -127,7 +185,23 @@ def christoffel_C(D, q, dq):
     """C_kj = sum_i 1/2 (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) qd_i.
 
     This is the thesis's C = 1/2 d/dqd (c - D qdd) (2.33): with it Ddot - 2C is
-    skew-symmetric (errata 2: C itself is not symmetric)."""
+    skew-symmetric (errata 2: C itself is not symmetric).
+
+    Parameters
+    ----------
+    D : sympy.Matrix, shape (N, N)
+        Mass matrix (possibly extended: N may exceed ``len(q)``; D must not depend
+        on the extra coordinates).
+    q : sympy.Matrix
+        Coordinates D depends on.
+    dq : sympy.Matrix
+        Velocities, at least ``len(q)`` of them.
+
+    Returns
+    -------
+    sympy.Matrix, shape (N, N)
+        The Coriolis matrix C.
+    """
     N = D.shape[0]
     nq = len(q)
     dD = [D.diff(qi) for qi in q]
@@ -156,7 +230,20 @@ def actuation(ch, convention):
     the swing thigh against the stance thigh), so A = sum u_j (psi_j - psi_neighbour)
     and B[:, j] = d(psi_j - psi_neighbour)/dq.  In shape coordinates these relative
     angles are the coordinates themselves: B = [I; 0] (dof 3: hip motors on q1, q2;
-    dof 5: knees q1, q4 and hips q2, q3)."""
+    dof 5: knees q1, q4 and hips q2, q3).
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    sympy.Matrix, shape (n, n-1)
+        The input matrix B.
+    """
     n = ch.dof
     if convention == "thesis":
         return sp.Matrix.vstack(sp.zeros(1, n - 1), sp.eye(n - 1))
@@ -196,7 +283,25 @@ def planar_structure(ch, coms, syms, convention):
         h  = C qd + G = A' f,   f_a = sum_b mu_ab sin(psi_a - psi_b) w_b^2 - g gamma_a sin(psi_a)
 
     (D0 holds the rotational terms, constant: J_i w_i^2 in the physical convention,
-    J_i qd_i^2 in the thesis's.)  Returns dict A, b, mu, gamma, D0."""
+    J_i qd_i^2 in the thesis's.)
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    coms : list of list of (sympy.Expr, sympy.Expr)
+        Centres of mass as term lists (:func:`com_terms`).
+    syms : list of tuple
+        Each link's (l, m, J, c) symbols.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    dict
+        ``A``, ``b`` (psi = A q + b), ``mu``, ``gamma`` and ``D0``, all sympy
+        matrices.
+    """
     n = ch.dof
     psis = [lk.psi for lk in ch.links]
     A = sp.Matrix(psis).jacobian(ch.q)
@@ -220,7 +325,20 @@ def planar_structure(ch, coms, syms, convention):
 
 
 def fast_D(st, q):
-    """D = A' M(psi) A + D0 of :func:`planar_structure` (for codegen)."""
+    """D = A' M(psi) A + D0 of :func:`planar_structure` (for codegen).
+
+    Parameters
+    ----------
+    st : dict
+        The structure, from :func:`planar_structure`.
+    q : sympy.Matrix
+        Coordinates.
+
+    Returns
+    -------
+    sympy.Matrix, shape (n, n)
+        The mass matrix D.
+    """
     A, b, mu = st["A"], st["b"], st["mu"]
     n = A.shape[0]
     psi = A * q + b
@@ -229,7 +347,22 @@ def fast_D(st, q):
 
 
 def fast_h(st, q, dq, g):
-    """h = A' f of :func:`planar_structure`, as sympy expressions (for codegen)."""
+    """h = A' f of :func:`planar_structure`, as sympy expressions (for codegen).
+
+    Parameters
+    ----------
+    st : dict
+        The structure, from :func:`planar_structure`.
+    q, dq : sympy.Matrix
+        Coordinates and velocities.
+    g : sympy.Expr
+        Gravitational acceleration.
+
+    Returns
+    -------
+    sympy.Matrix, shape (n, 1)
+        h = C qd + G.
+    """
     A, b, mu, gamma = st["A"], st["b"], st["mu"], st["gamma"]
     n = A.shape[0]
     psi = A * q + b
@@ -242,7 +375,29 @@ def fast_h(st, q, dq, g):
 
 
 def swing_model(dof, coords="shape", convention="physical"):
-    """All the swing-phase quantities as a dict of sympy objects (2.27)-(2.49)."""
+    """All the swing-phase quantities as a dict of sympy objects (2.27)-(2.49).
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinate system.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    dict
+        ``chain``, ``q``, ``dq``, ``params``, ``link_symbols``, ``p`` (points),
+        ``pg`` (centres of mass), ``com_terms``, ``D``, ``C``, ``G``, ``B``, ``Ek``,
+        ``Ep``, ``structure`` and the fast forms ``D_fast``, ``h_fast``.
+
+    Raises
+    ------
+    ModelError
+        For an unsupported dof, coords or convention.
+    """
     check_convention(convention)
     ch = chain(dof, coords)
     P = parameter_symbols(dof, convention)
@@ -265,8 +420,28 @@ def swing_model(dof, coords="shape", convention="physical"):
 
 
 def kinetic_energy_direct(ch, pg, syms, convention, q, dq):
-    """Ek = 1/2 sum (m_i |v_gi|^2 + J_i w_i^2) from the CoM positions (2.3)-(2.6):
-    velocities by the chain rule, no mass matrix involved."""
+    """Ek = 1/2 sum (m_i |v_gi|^2 + J_i w_i^2) from the CoM positions (2.3)-(2.6).
+
+    Velocities come from the chain rule; no mass matrix is involved.
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    pg : list of sympy.Matrix
+        Centre-of-mass positions of the links.
+    syms : list of tuple
+        Each link's (l, m, J, c) symbols.
+    convention : {"physical", "thesis"}
+        Model convention.
+    q, dq : sympy.Matrix
+        Coordinates and velocities.
+
+    Returns
+    -------
+    sympy.Expr
+        The kinetic energy Ek.
+    """
     Ek = 0
     for lk, pgi, (l, m, J, c) in zip(ch.links, pg, syms):
         v = pgi.jacobian(q) * dq
@@ -284,7 +459,26 @@ def lagrange_equations(Ek, Ep, q, dq, ddq=None, A=None, M=None):
 
     c = d/dt (dEk/dqd) - dEk/dq  (2.29), D = dc/dqdd (2.30), G = (dEp/dq)' (2.31),
     B = d^2 A/dq dM (2.32) when the work A and torques M are given, C = 1/2 d/dqd
-    (c - D qdd) (2.33).  Returns a dict with c, D, C, G and (optionally) B."""
+    (c - D qdd) (2.33).
+
+    Parameters
+    ----------
+    Ek, Ep : sympy.Expr
+        Kinetic and potential energy.
+    q, dq : sympy.Matrix
+        Coordinates and velocities.
+    ddq : sympy.Matrix, optional
+        Accelerations; fresh symbols ``ddq1..`` by default.
+    A : sympy.Expr, optional
+        Work of the input torques; with ``M`` gives B.
+    M : sequence of sympy.Symbol, optional
+        The input torques.
+
+    Returns
+    -------
+    dict
+        ``c``, ``D``, ``C``, ``G``, and ``B`` when ``A`` and ``M`` are given.
+    """
     n = len(q)
     if ddq is None:
         ddq = sp.Matrix(sp.symbols(f"ddq1:{n + 1}"))
