@@ -20,8 +20,32 @@ PARTS = ("dynamics", "kinematics", "impact")
 def validate_params(names, dof, convention, params=None):
     """Check a parameter set and return it complete, as floats in ``names`` order.
 
-    Raises ``ModelError`` naming the culprit: an unknown or missing name, a length,
-    mass or inertia that is not positive, a centre of mass outside its link."""
+    Missing centres of mass c_i default to l_i / 2.
+
+    Parameters
+    ----------
+    names : sequence of str
+        The model's parameter names, in order.
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention; in the thesis convention, leg parameters of links 2.. may
+        be given only if they equal link 1's.
+    params : dict, optional
+        Name -> value; None takes :func:`~biped_course.model.presets.default_params`.
+
+    Returns
+    -------
+    dict
+        Name -> float for every name in ``names``, in that order.
+
+    Raises
+    ------
+    ModelError
+        Naming the culprit: an unknown or missing name, a value that is not a finite
+        number, a length, mass or inertia that is not positive, a negative g, a
+        centre of mass outside its link.
+    """
     given = default_params(dof, convention) if params is None else dict(params)
     names = list(names)
     thesis_alias = {}
@@ -80,7 +104,27 @@ def validate_params(names, dof, convention, params=None):
 
 
 def as_state(x, n, name):
-    """A float vector of length n, or a ``ModelError`` that names ``name``."""
+    """Validate a state vector: a float vector of length n.
+
+    Parameters
+    ----------
+    x : array_like
+        The vector to check.
+    n : int
+        Expected length (the dof).
+    name : str
+        Name of the vector in the error message ("q", "dq", "u").
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        ``x`` as floats.
+
+    Raises
+    ------
+    ModelError
+        Naming ``name``, if ``x`` has the wrong shape or contains NaN or inf.
+    """
     a = np.asarray(x, dtype=float)
     if a.shape != (n,):
         raise ModelError(f"{name} has shape {a.shape}, expected ({n},): one entry per "
@@ -97,7 +141,21 @@ class NumericModel:
     ``h(q, dq) = C dq + G``, ``B`` (array), ``accel(q, dq, u)`` = qdd of (2.50) by one
     linear solve, ``positions(q)``, ``com(q)``, ``cog(q)`` (3.3), ``energy(q, dq)``,
     ``impact(q, dq)`` -> (q+, dq+, F) of (2.66)-(2.72).  The raw generated modules
-    are ``dyn``, ``kin`` and ``imp``; their functions take the parameter tuple ``p``."""
+    are ``dyn``, ``kin`` and ``imp``; their functions take the parameter tuple ``p``.
+
+    Parameters
+    ----------
+    modules : dict
+        The generated modules, part name ("dynamics", "kinematics", "impact") ->
+        module.
+    params : dict, optional
+        Parameter set; None takes the default preset of the dof and convention.
+
+    Raises
+    ------
+    ModelError
+        For a bad parameter set (:func:`validate_params`).
+    """
 
     def __init__(self, modules, params=None):
         self.dyn, self.kin, self.imp = (modules[p] for p in PARTS)
@@ -119,7 +177,23 @@ class NumericModel:
         self.total_mass = float(self.masses.sum())
 
     def with_params(self, **changes):
-        """A copy with some parameters changed (no re-derivation)."""
+        """A copy with some parameters changed (no re-derivation).
+
+        Parameters
+        ----------
+        **changes : float
+            Parameter name -> new value.
+
+        Returns
+        -------
+        NumericModel
+            A new model over the same generated modules.
+
+        Raises
+        ------
+        ModelError
+            For an unknown parameter or a bad value.
+        """
         new = dict(self.params)
         new.update(changes)
         return NumericModel({"dynamics": self.dyn, "kinematics": self.kin,
@@ -137,19 +211,111 @@ class NumericModel:
         return as_state(dq, self.dof, "dq")
 
     def D(self, q):
+        """Mass matrix D(q) (2.30).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n, n)
+            D(q).
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.dyn.D(self._q(q).tolist(), self.p)
 
     def C(self, q, dq):
+        """Coriolis matrix C(q, dq) (2.33).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n, n)
+            C(q, dq).
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.dyn.C(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
     def G(self, q):
+        """Gravity vector G(q) (2.31).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            G(q) [N m].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.dyn.G(self._q(q).tolist(), self.p)
 
     def h(self, q, dq):
+        """h(q, dq) = C(q, dq) dq + G(q).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            h [N m].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.dyn.h(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
     def accel(self, q, dq, u=None):
-        """qdd = D^-1 (B u - h) (2.50), by a linear solve."""
+        """qdd = D^-1 (B u - h) (2.50), by a linear solve.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+        u : array_like, shape (n_inputs,), optional
+            Joint torques [N m]; None means no input.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Joint accelerations [rad/s^2].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         q, dq = self._q(q).tolist(), self._dq(dq).tolist()
         rhs = -self.dyn.h(q, dq, self.p)
         if u is not None:
@@ -157,52 +323,248 @@ class NumericModel:
         return np.linalg.solve(self.dyn.D(q, self.p), rhs)
 
     def energy(self, q, dq):
-        """Total energy Ek + Ep."""
+        """Total energy Ek + Ep.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        float
+            Ek + Ep [J].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         Ek, Ep = self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
         return Ek + Ep
 
     def energies(self, q, dq):
-        """(Ek, Ep)."""
+        """Kinetic and potential energy (2.3)-(2.6).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        Ek, Ep : float
+            Kinetic and potential energy [J].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
     def positions(self, q):
-        """Endpoints p_0..p_n as an (n+1, 2) array (stance foot at the origin)."""
+        """Endpoints p_0..p_n as an (n+1, 2) array (stance foot at the origin).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n+1, 2)
+            One row [x, y] per point [m].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.kin.positions(self._q(q).tolist(), self.p)
 
     def com(self, q):
-        """Link centres of mass as an (n, 2) array."""
+        """Link centres of mass as an (n, 2) array.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n, 2)
+            One row [x, y] per link [m].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.kin.com(self._q(q).tolist(), self.p)
 
     def cog(self, q):
-        """Centre of gravity of the whole robot (3.3)."""
+        """Centre of gravity of the whole robot (3.3).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            [x, y] [m].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.kin.cog(self._q(q).tolist(), self.p)
 
     def swing_foot(self, q):
+        """Position of the swing foot.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (2,)
+            [x, y] [m], stance foot at the origin.
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.positions(q)[self.swing_foot_index]
 
     def Di(self, q):
+        """Extended mass matrix D_I (2.76)-(2.89).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n+2, n+2)
+            D_I at q.
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.imp.Di(self._q(q).tolist(), self.p)
 
     def J_end(self, q):
+        """Swing-foot Jacobian d p_end / d q_I (2.61).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (2, n+2)
+            The Jacobian at q.
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         return self.imp.J_end(self._q(q).tolist(), self.p)
 
     def relabel(self, q, dq=None):
-        """q+ = Q q + Pi, dq+ = Q dq (2.71)-(2.72)."""
+        """q+ = Q q + Pi, dq+ = Q dq (2.71)-(2.72).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,), optional
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        ndarray or tuple of ndarray
+            q+ alone when ``dq`` is None, else (q+, dq+).
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         qn = self.Q @ self._q(q) + self.Pi
         return qn if dq is None else (qn, self.Q @ self._dq(dq))
 
     def impact(self, q, dq):
-        """Impact map (2.66)-(2.72): returns ``ImpactResult(q+, dq+, F)``; use
-        ``.friction_ratio`` (|F_x/F_y|) to compare with the friction coefficient (2.64)."""
+        """Impact map (2.66)-(2.72).
+
+        Use ``.friction_ratio`` (|F_x/F_y|) of the result to compare with the friction
+        coefficient (2.64).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Pre-impact joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Pre-impact joint velocities [rad/s].
+
+        Returns
+        -------
+        ImpactResult
+            ``(q+, dq+, F)``: post-impact state, relabelled, and the impulse [N s].
+
+        Raises
+        ------
+        ModelError
+            For a bad state, or a singular impact system (2.66).
+        """
         q, dq = self._q(q), self._dq(dq)
         ql = q.tolist()
         return solve_impact(self.imp.Di(ql, self.p), self.imp.J_end(ql, self.p), dq,
                             self.Q, self.Pi, q)
 
     def angular_momentum(self, q, dq, about=(0.0, 0.0), base_velocity=(0.0, 0.0)):
-        """Angular momentum of the robot about a fixed point (counter-clockwise
-        positive), with the stance foot at the origin moving at ``base_velocity``
-        (for the extended coordinates of the impact model)."""
+        """Angular momentum of the robot about a fixed point, counter-clockwise positive.
+
+        The stance foot is at the origin, moving at ``base_velocity`` (for the
+        extended coordinates of the impact model).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+        about : array_like, shape (2,), optional
+            The fixed point [m].
+        base_velocity : array_like, shape (2,), optional
+            Velocity of the stance foot [m/s].
+
+        Returns
+        -------
+        float
+            The angular momentum [kg m^2/s].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
         q, dq = self._q(q).tolist(), self._dq(dq).tolist()
         r = self.kin.com(q, self.p) - np.asarray(about, float)
         v = self.kin.com_velocity(q, dq, self.p) + np.asarray(base_velocity, float)

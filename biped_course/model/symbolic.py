@@ -33,6 +33,17 @@ class SymbolicModel:
     qI, dqI        extended coordinates [q; x; y] (2.51)
     Di, Ci, Gi, Bi the extended model (2.76)-(2.95); J_end the swing-foot Jacobian (2.61)
     Q, Pi          the relabelling q+ = Q q + Pi (2.71)-(2.74)
+
+    Use :func:`derive`, which caches the model, rather than the constructor.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    coords : {"shape", "relative"}
+        Coordinate system.
+    convention : {"physical", "thesis"}
+        Model convention.
     """
 
     def __init__(self, dof, coords, convention):
@@ -87,7 +98,20 @@ class SymbolicModel:
         return sum((m * pg for m, pg in zip(ms, self.pg)), sp.zeros(2, 1)) / sum(ms)
 
     def subs_params(self, expr, values):
-        """Substitute numeric parameter values (a dict name -> number)."""
+        """Substitute numeric parameter values.
+
+        Parameters
+        ----------
+        expr : sympy.Expr or sympy.Matrix
+            Expression in the model's parameter symbols.
+        values : dict
+            Parameter name -> number; names the model does not have are ignored.
+
+        Returns
+        -------
+        sympy.Expr or sympy.Matrix
+            ``expr`` with the values substituted.
+        """
         return expr.subs({self.params[k]: v for k, v in values.items() if k in self.params})
 
     def __repr__(self):
@@ -100,7 +124,18 @@ class SymbolicModel:
                     param_names=tuple(self.param_names))
 
     def part_sources(self, cse=True):
-        """Source code of the generated modules, one per part (3.2)."""
+        """Source code of the generated modules, one per part (3.2).
+
+        Parameters
+        ----------
+        cse : bool, optional
+            Eliminate common subexpressions.
+
+        Returns
+        -------
+        dict
+            Part ("dynamics", "kinematics", "impact") -> module source.
+        """
         q, dq = list(self.q), list(self.dq)
         P = list(self.params.values())
         aq, adq, ap = ("q", q), ("dq", dq), ("p", P)
@@ -159,9 +194,24 @@ class SymbolicModel:
         }
 
     def outputs_source(self, outputs, cse=True):
-        """Source of a standalone ``outputs.py`` (the thesis's y and lin modules):
-        y(q), H(q) = dy/dq, curvature(q, dq) = (dH/dt) dq, and lie(q, dq, D, h, B)
-        giving (y, dy, L_g L_f h, L_f^2 h) from D, h and B evaluated by dynamics.py."""
+        """Source of a standalone ``outputs.py`` (the thesis's y and lin modules).
+
+        The module holds y(q), H(q) = dy/dq, curvature(q, dq) = (dH/dt) dq, and
+        lie(q, dq, D, h, B) giving (y, dy, L_g L_f h, L_f^2 h) from D, h and B
+        evaluated by dynamics.py.
+
+        Parameters
+        ----------
+        outputs : OutputFamily
+            The outputs to write.
+        cse : bool, optional
+            Eliminate common subexpressions.
+
+        Returns
+        -------
+        str
+            The module's source.
+        """
         q, dq = list(self.q), list(self.dq)
         y = outputs.symbolic(self.q)
         H = y.jacobian(self.q)
@@ -217,11 +267,25 @@ class SymbolicModel:
 
     # -- LaTeX ---------------------------------------------------------------
     def latex(self):
-        """dict name -> LaTeX of D, C, G, B, Di, Ci, Gi, Bi, Q, Pi."""
+        """Export the model's matrices as LaTeX.
+
+        Returns
+        -------
+        dict
+            Name -> LaTeX of D, C, G, B, Di, Ci, Gi, Bi, Q, Pi.
+        """
         names = ("D", "C", "G", "B", "Di", "Ci", "Gi", "Bi", "Q", "Pi")
         return {k: sp.latex(getattr(self, k)) for k in names}
 
     def latex_document(self):
+        """The model's matrices as a LaTeX snippet, one display equation each.
+
+        Returns
+        -------
+        str
+            A comment line naming the model, then one ``\\[ name = ... \\]`` line
+            per matrix of :meth:`latex`.
+        """
         body = [f"% biped_course model dof={self.dof} coords={self.coords} "
                 f"convention={self.convention}"]
         for k, v in self.latex().items():
@@ -230,16 +294,56 @@ class SymbolicModel:
 
     # -- numeric -------------------------------------------------------------
     def numeric(self, params=None):
-        """Compile with a parameter set (dict; missing c_i default to l_i/2; None
-        takes the preset of this dof and convention).  Parameters are arguments of the
-        generated code, so changing them never re-derives."""
+        """Compile the model with a parameter set.
+
+        Parameters are arguments of the generated code, so changing them never
+        re-derives.
+
+        Parameters
+        ----------
+        params : dict, optional
+            Parameter set; missing c_i default to l_i/2; None takes the preset of this
+            dof and convention.
+
+        Returns
+        -------
+        NumericModel
+            The compiled model.
+
+        Raises
+        ------
+        ModelError
+            For a bad parameter set.
+        """
         from .numeric import PARTS, NumericModel
         return NumericModel(codegen.cached_modules(self.key, PARTS, self.part_sources), params)
 
 
 def derive(dof, convention="physical", coords="shape"):
-    """Derive the symbolic model (cached per dof, coords and convention in memory and
-    on disk).  Raises ``ValueError`` for an unsupported dof, coords or convention."""
+    """Derive the symbolic model, cached in memory and on disk.
+
+    The cache is kept per dof, coords and convention.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        The rigid-body model, or the one that reproduces the thesis's printed
+        matrices.
+    coords : {"shape", "relative"}
+        Shape coordinates (2.22)-(2.24) or the DH relative chain (2.15)-(2.21).
+
+    Returns
+    -------
+    SymbolicModel
+        The model (shared: do not modify it).
+
+    Raises
+    ------
+    ModelError
+        For an unsupported dof, coords or convention.
+    """
     check_convention(convention)
     dof = check_dof(dof, coords)
     key = model_key(dof, coords, convention)
