@@ -17,7 +17,27 @@ class Controller:
     :class:`~biped_course.control.outputs.OutputFamily`; ``K``: the LQR gain over
     z = [y1, y1', y2, y2', ...] (2.121); ``u_max``: torque limit (scalar or per input;
     None for no saturation); ``cond_max``: the condition number of the decoupling
-    matrix above which it counts as singular."""
+    matrix above which it counts as singular.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model.
+    outputs : OutputFamily
+        The outputs; as many as the model has inputs.
+    K : array_like, shape (m, 2m)
+        The LQR gain.
+    u_max : float or array_like, optional
+        Torque limit [N m], scalar or per input; None for no saturation.
+    cond_max : float, optional
+        Condition number above which the decoupling matrix counts as singular.
+
+    Raises
+    ------
+    DesignError
+        If the outputs do not fit the model, K has the wrong shape, or a torque
+        limit is not positive.
+    """
 
     def __init__(self, model, outputs, K, u_max=None, cond_max=1e8):
         self.model, self.outputs = model, outputs
@@ -41,7 +61,24 @@ class Controller:
         self._dyn, self._p = model.dyn, model.p
 
     def lie(self, q, dq):
-        """(y, dy, L_g L_f h, L_f^2 h) at a state, numerically (2.100)-(2.105)."""
+        """(y, dy, L_g L_f h, L_f^2 h) at a state, numerically (2.100)-(2.105).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        y, dy : ndarray, shape (m,)
+            Outputs [rad] and their rates [rad/s].
+        LgLf : ndarray, shape (m, m)
+            The decoupling matrix L_g L_f h.
+        Lf2 : ndarray, shape (m,)
+            L_f^2 h.
+        """
         ql, dql = list(q), list(dq)
         D = self._dyn.D(ql, self._p)
         h = self._dyn.h(ql, dql, self._p)
@@ -52,18 +89,67 @@ class Controller:
         return y, dy, A, Lf2
 
     def decoupling_cond(self, q, dq=None):
+        """Condition number of the decoupling matrix L_g L_f h at a state.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,), optional
+            Joint velocities [rad/s]; zero by default.
+
+        Returns
+        -------
+        float
+            The 2-norm condition number.
+        """
         dq = np.zeros(len(q)) if dq is None else dq
         return float(np.linalg.cond(self.lie(q, dq)[2]))
 
     @staticmethod
     def z(y, dy):
-        """z = [y1, y1', y2, y2', ...] (2.121)."""
+        """z = [y1, y1', y2, y2', ...] (2.121).
+
+        Parameters
+        ----------
+        y, dy : array_like, shape (m,)
+            Outputs and their rates.
+
+        Returns
+        -------
+        ndarray, shape (2m,)
+            The interleaved state z.
+        """
         return np.column_stack([y, dy]).ravel()
 
     def torques(self, q, dq, t=None, v=None):
-        """(M, u, y, dy): the controller's torques M, the saturated input torques u and
-        the outputs.  ``v`` overrides the LQR law (e.g. a step for the linearity check).
-        Raises :class:`SingularDecouplingError` where L_g L_f h is singular."""
+        """Evaluate the control law at a state.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+        t : float, optional
+            Time [s], reported in the error if the decoupling matrix is singular.
+        v : array_like, shape (m,), optional
+            Overrides the LQR law v = -K z (e.g. a step for the linearity check).
+
+        Returns
+        -------
+        M : ndarray, shape (m,)
+            The controller's torques before saturation [N m].
+        u : ndarray, shape (m,)
+            The saturated input torques [N m].
+        y, dy : ndarray, shape (m,)
+            The outputs [rad] and their rates [rad/s].
+
+        Raises
+        ------
+        SingularDecouplingError
+            Where L_g L_f h is singular (condition number above ``cond_max``).
+        """
         y, dy, A, Lf2 = self.lie(q, dq)
         if v is None:
             v = -self.K @ self.z(y, dy)
@@ -75,7 +161,19 @@ class Controller:
         return M, u, y, dy
 
     def closed_loop(self, v=None):
-        """f(t, x) of the controlled swing phase, x = [q; dq]."""
+        """f(t, x) of the controlled swing phase, x = [q; dq].
+
+        Parameters
+        ----------
+        v : callable, optional
+            v(t) overriding the LQR law; None uses v = -K z.
+
+        Returns
+        -------
+        callable
+            f(t, x) -> dx/dt; raises :class:`SingularDecouplingError` where the
+            decoupling matrix is singular.
+        """
         n = self.model.dof
         dyn, p, B = self._dyn, self._p, self._B
 
@@ -90,14 +188,43 @@ class Controller:
 
 def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=1e-10,
                     atol=1e-10):
-    """Section 2.7: drive the IO-linearized robot and its linear replacement with the
-    same step v from y = 0, y' = 0 (2.117)-(2.118) and compare the outputs (fig. 2.6).
+    """Compare the IO-linearized robot with its linear replacement (section 2.7).
 
-    ``q_free``: a pose whose uncontrolled coordinates are used; the controlled ones
-    are set so that y = 0, and dq = 0.  ``plant``: the model that is simulated
-    (default: the one linearized); a different plant shows what a model mismatch
-    does (the "gain constants" of fig. 2.7).  Returns a dict with t, y (robot), y_lin
-    (replacement), max_error and the gain y_lin / y at the end."""
+    Both are driven with the same step v from y = 0, y' = 0 (2.117)-(2.118) and their
+    outputs are compared (fig. 2.6).
+
+    Parameters
+    ----------
+    model : NumericModel
+        The model that is linearized.
+    outputs : OutputFamily
+        The outputs.
+    q_free : array_like
+        A pose whose uncontrolled coordinates are used; the controlled ones are set
+        so that y = 0, and dq = 0.
+    t_end : float, optional
+        Duration [s].
+    v : array_like, shape (m,), optional
+        The step input; ones by default.
+    plant : NumericModel, optional
+        The model that is simulated (default: the one linearized); a different plant
+        shows what a model mismatch does (the "gain constants" of fig. 2.7).
+    rtol, atol : float, optional
+        Tolerances of the integrator (DOP853).
+
+    Returns
+    -------
+    dict
+        ``t``, ``y`` (robot), ``y_lin`` (replacement), ``max_error``, ``gain``
+        (y_lin / y at the end) and ``q0`` (the initial pose).
+
+    Raises
+    ------
+    RuntimeError
+        If the integration fails.
+    SingularDecouplingError
+        If the decoupling matrix becomes singular on the way.
+    """
     from scipy.integrate import solve_ivp
     m = outputs.m
     v = np.ones(m) if v is None else np.asarray(v, float)
@@ -126,8 +253,25 @@ def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=
 
 
 def pose_on_outputs(outputs, q_free, iters=50):
-    """A pose with y(q) = 0 that keeps the free coordinates of ``q_free`` (Newton on the
-    controlled combinations; exact in one step for the thesis's outputs)."""
+    """Find a pose with y(q) = 0 that keeps the free coordinates of ``q_free``.
+
+    Newton (least squares) on the controlled combinations; exact in one step for the
+    thesis's outputs.
+
+    Parameters
+    ----------
+    outputs : OutputFamily
+        The outputs to zero.
+    q_free : array_like, shape (n,)
+        Starting pose [rad].
+    iters : int, optional
+        Most Newton steps.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The pose [rad]; the last iterate if it did not converge.
+    """
     q = np.array(q_free, float)
     for _ in range(iters):
         y = outputs.y(q)

@@ -17,17 +17,68 @@ from .outputs import OutputFamily
 
 
 def default_bounds(m):
-    """z_max and v_max of (2.133), repeated for m outputs."""
+    """z_max and v_max of (2.133), repeated for m outputs.
+
+    Parameters
+    ----------
+    m : int
+        Number of outputs.
+
+    Returns
+    -------
+    z_max : list of float
+        [0.1, 1.0] per output ([rad], [rad/s]).
+    v_max : list of float
+        20.0 per output.
+    """
     return [0.1, 1.0] * m, [20.0] * m
 
 
 def make_outputs(dof, kind="thesis"):
-    """The default outputs of a registered family (:meth:`OutputFamily.kinds`)."""
+    """The default outputs of a registered family (:meth:`OutputFamily.kinds`).
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    kind : str, optional
+        Name of the output family.
+
+    Returns
+    -------
+    OutputFamily
+        The family's default outputs for ``dof``.
+
+    Raises
+    ------
+    DesignError
+        For an unknown family.
+    """
     return OutputFamily.family(kind).default(dof)
 
 
 def reference_pose(dof, convention, outputs):
-    """The pose the design is evaluated at: the preset's q0 with the outputs zeroed."""
+    """The pose the design is evaluated at: the preset's q0 with the outputs zeroed.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention (picks the default preset).
+    outputs : OutputFamily
+        The outputs to zero.
+
+    Returns
+    -------
+    ndarray, shape (dof,)
+        The pose [rad].
+
+    Raises
+    ------
+    DesignError
+        If the default preset has no initial state q0.
+    """
     name = default_preset(dof, convention)
     q0 = PRESETS[name]["q0"] if name else None
     if q0 is None:
@@ -36,7 +87,25 @@ def reference_pose(dof, convention, outputs):
 
 
 def symbolic_relative_degree(sym, outputs):
-    """Relative degrees by the algorithm of fig. 2.5a on f, g of (2.109)-(2.110)."""
+    """Relative degrees by the algorithm of fig. 2.5a on f, g of (2.109)-(2.110).
+
+    Parameters
+    ----------
+    sym : SymbolicModel
+        The symbolic model.
+    outputs : OutputFamily
+        The outputs.
+
+    Returns
+    -------
+    list of int
+        Relative degree of each output.
+
+    Raises
+    ------
+    DesignError
+        If an output does not see the input.
+    """
     from .lie import biped_vector_fields, relative_degree
     xi, f, g, _ = biped_vector_fields(sym)
     return relative_degree(outputs.symbolic(sym.q), f, g, xi).r
@@ -44,6 +113,23 @@ def symbolic_relative_degree(sym, outputs):
 
 @dataclass
 class Design:
+    """A controller design, as :func:`design` returns it.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model.
+    outputs : OutputFamily
+        The outputs.
+    relative_degree : list of int
+        Relative degree of each output.
+    lqr : LQRResult
+        The LQR design on the linear replacement.
+    reference_pose : ndarray
+        The pose the design is evaluated at [rad].
+    decoupling_cond : float
+        Condition number of the decoupling matrix at that pose.
+    """
     model: object
     outputs: object
     relative_degree: list
@@ -52,9 +138,32 @@ class Design:
     decoupling_cond: float
 
     def controller(self, u_max=None, **kw):
+        """Build the design's :class:`Controller`.
+
+        Parameters
+        ----------
+        u_max : float or array_like, optional
+            Torque limit [N m], scalar or per input; None for no saturation.
+        **kw
+            Further keyword arguments of :class:`Controller` (``cond_max``).
+
+        Returns
+        -------
+        Controller
+            The closed loop with the design's model, outputs and gain.
+        """
         return Controller(self.model, self.outputs, self.lqr.K, u_max=u_max, **kw)
 
     def to_json(self):
+        """The design as plain data for JSON.
+
+        Returns
+        -------
+        dict
+            ``relative_degree``, ``K``, ``poles`` (as [re, im] pairs),
+            ``decoupling_cond``, ``reference_pose``, ``riccati_residual`` and
+            ``outputs`` (their names).
+        """
         return {"relative_degree": [int(r) for r in self.relative_degree],
                 "K": self.lqr.K.tolist(),
                 "poles": [[float(p.real), float(p.imag)] for p in self.lqr.poles],
@@ -67,7 +176,39 @@ class Design:
 
 def design(dof=3, convention="physical", outputs="thesis", z_max=None, v_max=None,
            N=None, params=None, symbolic_check=True):
-    """Outputs + relative degree + LQR for a dof-3 or dof-5 model (shape coordinates)."""
+    """Outputs + relative degree + LQR for a dof-3 or dof-5 model (shape coordinates).
+
+    Parameters
+    ----------
+    dof : int, optional
+        Number of links, 3 or 5.
+    convention : {"physical", "thesis"}
+        Model convention.
+    outputs : str or OutputFamily, optional
+        An output family's name (its default outputs) or the outputs themselves.
+    z_max, v_max : sequence of float, optional
+        Bounds for Bryson's rule (2.131); default :func:`default_bounds`.
+    N : array_like, optional
+        Cross weight of the LQR cost (2.128).
+    params : dict, optional
+        Parameter set; None takes the default preset.
+    symbolic_check : bool, optional
+        Compute the relative degree symbolically (fig. 2.5a) instead of taking the
+        outputs' own.
+
+    Returns
+    -------
+    Design
+        The model, outputs, relative degree, LQR result, reference pose and the
+        decoupling matrix's condition number there.
+
+    Raises
+    ------
+    ModelError
+        For a bad model or parameter set.
+    DesignError
+        For outputs, bounds or gain that do not fit, or no reference pose.
+    """
     from ..model.loader import numeric_model
     model = numeric_model(dof, params, coords="shape", convention=convention)
     out = make_outputs(dof, outputs) if isinstance(outputs, str) else outputs

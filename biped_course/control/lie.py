@@ -29,13 +29,45 @@ def _col(v):
 
 
 def lie_derivative(h, f, x):
-    """L_f h = (dh/dx) f  (2.98)-(2.100), for a scalar or a column of outputs."""
+    """L_f h = (dh/dx) f  (2.98)-(2.100), for a scalar or a column of outputs.
+
+    Parameters
+    ----------
+    h : sympy.Expr or sympy.Matrix
+        Output(s): a scalar or a column.
+    f : sequence of sympy.Expr
+        The vector field.
+    x : sequence of sympy.Symbol
+        The state variables.
+
+    Returns
+    -------
+    sympy.Matrix
+        One row per output.
+    """
     h = sp.Matrix([h]) if not isinstance(h, sp.MatrixBase) else h
     return h.jacobian(_col(x)) * _col(f)
 
 
 def lie_derivative_k(h, f, x, k):
-    """L_f^k h by the recursion (2.102); L_f^0 h = h."""
+    """L_f^k h by the recursion (2.102); L_f^0 h = h.
+
+    Parameters
+    ----------
+    h : sympy.Expr or sympy.Matrix
+        Output(s): a scalar or a column.
+    f : sequence of sympy.Expr
+        The vector field.
+    x : sequence of sympy.Symbol
+        The state variables.
+    k : int
+        Order, >= 0.
+
+    Returns
+    -------
+    sympy.Matrix
+        One row per output.
+    """
     out = sp.Matrix([h]) if not isinstance(h, sp.MatrixBase) else h
     for _ in range(k):
         out = lie_derivative(out, f, x)
@@ -43,7 +75,26 @@ def lie_derivative_k(h, f, x, k):
 
 
 def LgLf(h, f, g, x, k=1):
-    """L_g L_f^k h = d(L_f^k h)/dx g  (2.101); k = 0 gives L_g h."""
+    """L_g L_f^k h = d(L_f^k h)/dx g  (2.101); k = 0 gives L_g h.
+
+    Parameters
+    ----------
+    h : sympy.Expr or sympy.Matrix
+        Output(s): a scalar or a column.
+    f : sequence of sympy.Expr
+        The drift vector field.
+    g : sympy.Matrix
+        The input vector fields, one column per input.
+    x : sequence of sympy.Symbol
+        The state variables.
+    k : int, optional
+        Order of the drift derivative.
+
+    Returns
+    -------
+    sympy.Matrix
+        One row per output, one column per input.
+    """
     return lie_derivative_k(h, f, x, k).jacobian(_col(x)) * sp.Matrix(g)
 
 
@@ -54,7 +105,17 @@ def _is_zero(e):
 
 @dataclass
 class RelativeDegree:
-    """Result of the algorithm of fig. 2.5a."""
+    """Result of the algorithm of fig. 2.5a.
+
+    Parameters
+    ----------
+    r : list of int
+        Relative degree of each output.
+    decoupling : sympy.Matrix
+        Rows L_g L_f^(r_i - 1) h_i: the decoupling matrix.
+    Lf_r : sympy.Matrix
+        Rows L_f^(r_i) h_i.
+    """
     r: list                  # relative degree of each output
     decoupling: sp.Matrix    # rows L_g L_f^(r_i - 1) h_i
     Lf_r: sp.Matrix          # rows L_f^(r_i) h_i
@@ -68,9 +129,31 @@ def relative_degree(h, f, g, x, max_order=None):
     """Vector relative degree (fig. 2.5a).
 
     For every output h_i, the smallest r_i with L_g L_f^(r_i - 1) h_i not identically
-    zero.  Returns :class:`RelativeDegree` with r, the decoupling matrix and L_f^r h.
-    Raises ``ValueError`` if an output never sees the input within ``max_order``
-    (default: the state dimension) derivatives."""
+    zero.
+
+    Parameters
+    ----------
+    h : sympy.Expr or sympy.Matrix
+        Output(s): a scalar or a column.
+    f : sequence of sympy.Expr
+        The drift vector field.
+    g : sympy.Matrix
+        The input vector fields, one column per input.
+    x : sequence of sympy.Symbol
+        The state variables.
+    max_order : int, optional
+        Most derivatives to try; default the state dimension.
+
+    Returns
+    -------
+    RelativeDegree
+        r, the decoupling matrix and L_f^r h.
+
+    Raises
+    ------
+    DesignError
+        If an output never sees the input within ``max_order`` derivatives.
+    """
     h = sp.Matrix([h]) if not isinstance(h, sp.MatrixBase) else h
     x = _col(x)
     max_order = max_order or x.shape[0]
@@ -92,9 +175,25 @@ def relative_degree(h, f, g, x, max_order=None):
 
 
 def linear_replacement(r):
-    """(Az, Bz, Cz, Dz) of the linearized system (2.111)-(2.112), (2.115), fig. 2.5b:
-    one chain of r_i integrators per output, z = [y1, y1', ..., y2, y2', ...] (2.121).
-    ``r``: a list of relative degrees (or one int for a single output)."""
+    """(Az, Bz, Cz, Dz) of the linearized system (2.111)-(2.112), (2.115), fig. 2.5b.
+
+    One chain of r_i integrators per output, z = [y1, y1', ..., y2, y2', ...] (2.121).
+
+    Parameters
+    ----------
+    r : int or sequence of int
+        Relative degrees (one int for a single output).
+
+    Returns
+    -------
+    Az, Bz, Cz, Dz : sympy.Matrix
+        The state-space matrices; Dz is zero.
+
+    Raises
+    ------
+    DesignError
+        If a relative degree is below 1.
+    """
     r = [int(r)] if isinstance(r, (int, sp.Integer)) else [int(v) for v in r]
     if any(v < 1 for v in r):
         raise DesignError(f"relative degrees must be >= 1, got {r}")
@@ -114,7 +213,24 @@ def biped_vector_fields(sym):
     """f and g of (2.109)-(2.110) for a symbolic biped model, state xi = [q; dq].
 
     The accelerations D^-1 (-C dq - G) and the input map D^-1 B are kept as unknown
-    functions a_i(q, dq) and b_ij(q) -- the thesis's D^-1, never inverted here."""
+    functions a_i(q, dq) and b_ij(q) -- the thesis's D^-1, never inverted here.
+
+    Parameters
+    ----------
+    sym : SymbolicModel
+        The biped's symbolic model.
+
+    Returns
+    -------
+    xi : sympy.Matrix
+        The state [q; dq].
+    f : sympy.Matrix
+        The drift [dq; a].
+    g : sympy.Matrix
+        The input fields [0; b].
+    info : dict
+        ``a``, ``b`` and a sentence ``meaning`` saying what they stand for.
+    """
     n, m = sym.dof, sym.n_inputs
     q, dq = list(sym.q), list(sym.dq)
     a = sp.Matrix([sp.Function(f"a_{i + 1}")(*q, *dq) for i in range(n)])

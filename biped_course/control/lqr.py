@@ -29,8 +29,25 @@ THESIS_POLES = np.array([-59.9666, -59.1359, -10.1461, -2.0011])
 
 
 def weights(z_max, v_max):
-    """Q = diag(1/z_max^2), R = diag(1/v_max^2)  (2.131).  Raises ``ValueError`` for a
-    bound that is not positive."""
+    """Bryson's rule: Q = diag(1/z_max^2), R = diag(1/v_max^2)  (2.131).
+
+    Parameters
+    ----------
+    z_max : array_like
+        Largest acceptable value of each state of z (outputs [rad], rates [rad/s]).
+    v_max : array_like
+        Largest acceptable value of each input v [rad/s^2].
+
+    Returns
+    -------
+    Q, R : ndarray
+        Diagonal weight matrices.
+
+    Raises
+    ------
+    DesignError
+        For a bound that is not a positive finite number, or an empty bound vector.
+    """
     z_max, v_max = np.asarray(z_max, float), np.asarray(v_max, float)
     for name, v in (("z_max", z_max), ("v_max", v_max)):
         if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
@@ -40,6 +57,19 @@ def weights(z_max, v_max):
 
 @dataclass
 class LQRResult:
+    """An LQR design and the data it came from.
+
+    Parameters
+    ----------
+    K : ndarray
+        The gain (2.130).
+    P : ndarray
+        Solution of the Riccati equation (2.129).
+    poles : ndarray
+        Closed-loop poles eig(Az - Bz K) (2.135)-(2.136), sorted.
+    Q, R, N : ndarray
+        The weights of the cost (2.128).
+    """
     K: np.ndarray          # gain (2.130)
     P: np.ndarray          # Riccati solution (2.129)
     poles: np.ndarray      # eig(Az - Bz K) (2.135)-(2.136)
@@ -48,15 +78,49 @@ class LQRResult:
     N: np.ndarray
 
     def riccati_residual(self, A, B):
-        """max |A'P + PA - (PB + N) R^-1 (B'P + N') + Q|  (2.129)."""
+        """max |A'P + PA - (PB + N) R^-1 (B'P + N') + Q|  (2.129).
+
+        Parameters
+        ----------
+        A, B : ndarray
+            The system the design was made for.
+
+        Returns
+        -------
+        float
+            Largest absolute entry of the Riccati residual.
+        """
         P, Q, R, N = self.P, self.Q, self.R, self.N
         res = A.T @ P + P @ A - (P @ B + N) @ np.linalg.solve(R, B.T @ P + N.T) + Q
         return float(np.abs(res).max())
 
 
 def lqr(A, B, Q, R, N=None):
-    """Solve (2.129) with scipy and return the gain K = R^-1 (B'P + N') (2.130) and the
-    closed-loop poles."""
+    """Solve (2.129) with scipy for the gain K = R^-1 (B'P + N') (2.130).
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+        System matrix.
+    B : array_like, shape (n, m)
+        Input matrix.
+    Q : array_like, shape (n, n)
+        State weight.
+    R : array_like, shape (m, m)
+        Input weight.
+    N : array_like, shape (n, m), optional
+        Cross weight of 2 z' N v; zero by default.
+
+    Returns
+    -------
+    LQRResult
+        The gain, the Riccati solution, the closed-loop poles and the weights.
+
+    Raises
+    ------
+    DesignError
+        If the shapes of the matrices do not fit.
+    """
     A, B, Q, R = (np.asarray(M, float) for M in (A, B, Q, R))
     n, m = B.shape
     if A.shape != (n, n) or Q.shape != (n, n) or R.shape != (m, m):
@@ -72,13 +136,49 @@ def lqr(A, B, Q, R, N=None):
 
 
 def linear_replacement_numeric(r):
-    """(Az, Bz, Cz, Dz) of (2.115) as numpy arrays, for relative degrees r."""
+    """(Az, Bz, Cz, Dz) of (2.115) as numpy arrays, for relative degrees r.
+
+    Parameters
+    ----------
+    r : int or sequence of int
+        Relative degrees.
+
+    Returns
+    -------
+    tuple of ndarray
+        (Az, Bz, Cz, Dz).
+
+    Raises
+    ------
+    DesignError
+        If a relative degree is below 1.
+    """
     from .lie import linear_replacement
     return tuple(np.array(M, dtype=float) for M in linear_replacement(r))
 
 
 def design(r, z_max, v_max, N=None):
-    """LQR for the linear replacement of outputs with relative degrees r."""
+    """LQR for the linear replacement of outputs with relative degrees r.
+
+    Parameters
+    ----------
+    r : sequence of int
+        Relative degrees of the outputs.
+    z_max, v_max : sequence of float
+        Bounds for Bryson's rule (2.131), one per state of z and one per input.
+    N : array_like, optional
+        Cross weight of the cost (2.128).
+
+    Returns
+    -------
+    LQRResult
+        The design.
+
+    Raises
+    ------
+    DesignError
+        If the bounds do not fit the linear replacement or are not positive.
+    """
     Az, Bz, _, _ = linear_replacement_numeric(r)
     if len(z_max) != Az.shape[0]:
         raise DesignError(f"z_max has {len(z_max)} entries; the linear replacement has "
@@ -90,8 +190,23 @@ def design(r, z_max, v_max, N=None):
 
 
 def double_integrator_gain(q_pos, q_vel, r):
-    """Closed form LQR gain of y'' = v with cost q_pos y^2 + q_vel y'^2 + r v^2:
-    K = [sqrt(q_pos/r), sqrt(q_vel/r + 2 sqrt(q_pos/r))]."""
+    """Closed-form LQR gain of the double integrator y'' = v.
+
+    The cost is q_pos y^2 + q_vel y'^2 + r v^2, and the gain is
+    K = [sqrt(q_pos/r), sqrt(q_vel/r + 2 sqrt(q_pos/r))].
+
+    Parameters
+    ----------
+    q_pos, q_vel : float
+        Weights of y and y'.
+    r : float
+        Weight of v.
+
+    Returns
+    -------
+    ndarray, shape (2,)
+        The gain K.
+    """
     k1 = np.sqrt(q_pos / r)
     return np.array([k1, np.sqrt(q_vel / r + 2 * k1)])
 
@@ -99,9 +214,14 @@ def double_integrator_gain(q_pos, q_vel, r):
 def thesis_comparison():
     """The thesis's LQR numbers against what its weights really give (errata 3, 4).
 
-    Returns a dict: K from the printed weights (both blocks [200, 20 sqrt 2]), K with
-    z3max = 0.5 (the printed second block [40, 4 sqrt 30]), the poles the printed K
-    really gives, and the printed poles."""
+    Returns
+    -------
+    dict
+        ``K_from_printed_weights`` (both blocks [200, 20 sqrt 2]), ``K_with_z3max_0.5``
+        (the printed second block [40, 4 sqrt 30]), ``K_printed``,
+        ``poles_of_printed_K`` (the poles the printed K really gives),
+        ``poles_printed`` and ``poles_from_printed_weights``.
+    """
     printed_weights = design([2, 2], THESIS_ZMAX, THESIS_VMAX)
     z3 = design([2, 2], [0.1, 1.0, 0.5, 1.0], THESIS_VMAX)
     Az, Bz, _, _ = linear_replacement_numeric([2, 2])
