@@ -37,10 +37,23 @@ THESIS_REFS = {
 
 @dataclass(frozen=True)
 class KernelForm:
-    """Outputs in the form the compiled simulator kernel evaluates:
+    """Outputs in the form the compiled simulator kernel evaluates.
+
     y = H0 q - sum_k alpha_k b_k(s), s = (c . q + theta0 - theta_start) /
     (theta_end - theta_start), with b_k the Bezier basis (one column of ``alpha``:
-    constant references).  ``phase`` = [theta0, theta_start, theta_end]."""
+    constant references).  ``phase`` = [theta0, theta_start, theta_end].
+
+    Parameters
+    ----------
+    H0 : ndarray, shape (m, n)
+        Selection of the controlled combinations.
+    alpha : ndarray, shape (m, M+1)
+        Bezier coefficients [rad].
+    c : ndarray, shape (n,)
+        Phase-variable direction.
+    phase : ndarray, shape (3,)
+        [theta0, theta_start, theta_end] [rad].
+    """
     H0: np.ndarray
     alpha: np.ndarray
     c: np.ndarray
@@ -68,12 +81,34 @@ class OutputFamily(ABC):
     # -- registry ------------------------------------------------------------
     @staticmethod
     def kinds():
-        """The registered kinds, e.g. ``['bezier', 'thesis']``."""
+        """List the registered kinds.
+
+        Returns
+        -------
+        list of str
+            The kinds, sorted, e.g. ``['bezier', 'thesis']``.
+        """
         return sorted(OutputFamily._families)
 
     @staticmethod
     def family(kind):
-        """The class registered for ``kind``; ``DesignError`` for an unknown one."""
+        """Look up the class registered for ``kind``.
+
+        Parameters
+        ----------
+        kind : str
+            A registered kind (:meth:`kinds`).
+
+        Returns
+        -------
+        type
+            The :class:`OutputFamily` subclass.
+
+        Raises
+        ------
+        DesignError
+            For an unknown kind.
+        """
         try:
             return OutputFamily._families[kind]
         except KeyError:
@@ -82,7 +117,25 @@ class OutputFamily(ABC):
 
     @staticmethod
     def load(data, dof):
-        """Outputs from gait data (a dict with ``kind``), by the registered family."""
+        """Outputs from gait data (a dict with ``kind``), by the registered family.
+
+        Parameters
+        ----------
+        data : dict
+            Gait data, as :meth:`to_data` writes it.
+        dof : int
+            Number of links of the model.
+
+        Returns
+        -------
+        OutputFamily
+            The outputs.
+
+        Raises
+        ------
+        DesignError
+            For an unknown kind or outputs that do not fit the dof.
+        """
         return OutputFamily.family(data["kind"]).from_data(data, dof)
 
     # -- what every family provides ------------------------------------------------
@@ -97,46 +150,151 @@ class OutputFamily(ABC):
 
     @abstractmethod
     def evaluate(self, q, dq):
-        """(y, dy, H, curvature): y, dy = H dq, H = dy/dq, and curvature = (dH/dt) dq,
-        the part of y'' that does not see qdd (2.100)-(2.105)."""
+        """Evaluate the outputs and the terms of their derivatives (2.100)-(2.105).
+
+        The curvature (dH/dt) dq is the part of y'' that does not see qdd.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        y : ndarray, shape (m,)
+            The outputs [rad].
+        dy : ndarray, shape (m,)
+            Their rates H dq [rad/s].
+        H : ndarray, shape (m, n)
+            The output Jacobian dy/dq.
+        curvature : ndarray, shape (m,)
+            (dH/dt) dq [rad/s^2].
+        """
 
     def y(self, q):
-        """The outputs y(q)."""
+        """The outputs y(q).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (m,)
+            y [rad].
+        """
         q = np.asarray(q, float)
         return self.evaluate(q, np.zeros_like(q))[0]
 
     def H(self, q):
-        """The output Jacobian dy/dq."""
+        """The output Jacobian dy/dq.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (m, n)
+            H(q).
+        """
         q = np.asarray(q, float)
         return self.evaluate(q, np.zeros_like(q))[2]
 
     @abstractmethod
     def symbolic(self, q):
-        """y(q) as sympy expressions, for display and the Lie-derivative engine."""
+        """y(q) as sympy expressions, for display and the Lie-derivative engine.
+
+        Parameters
+        ----------
+        q : sympy.Matrix
+            The coordinate symbols.
+
+        Returns
+        -------
+        sympy.Matrix, shape (m, 1)
+            The outputs.
+        """
 
     @abstractmethod
     def to_data(self):
-        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back."""
+        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back.
+
+        Returns
+        -------
+        dict
+            The outputs' data.
+        """
 
     @classmethod
     @abstractmethod
     def from_data(cls, data, dof):
-        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model."""
+        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model.
+
+        Parameters
+        ----------
+        data : dict
+            The data.
+        dof : int
+            Number of links of the model.
+
+        Returns
+        -------
+        OutputFamily
+            The outputs.
+        """
 
     @classmethod
     @abstractmethod
     def default(cls, dof):
-        """A starting set of outputs of this family for a dof-``dof`` walker."""
+        """A starting set of outputs of this family for a dof-``dof`` walker.
+
+        Parameters
+        ----------
+        dof : int
+            Number of links.
+
+        Returns
+        -------
+        OutputFamily
+            The outputs.
+        """
 
     def kernel_form(self):
-        """This family as a :class:`KernelForm`; raises ``NotImplementedError`` when
-        the compiled kernel cannot evaluate it."""
+        """This family as a :class:`KernelForm`.
+
+        Returns
+        -------
+        KernelForm
+            The outputs' arrays for the compiled kernel.
+
+        Raises
+        ------
+        NotImplementedError
+            When the compiled kernel cannot evaluate this family (the default).
+        """
         raise NotImplementedError(f"{type(self).__name__} has no kernel form")
 
 
 def bezier(alpha, s):
-    """Bezier polynomial sum_k alpha_k C(M,k) s^k (1-s)^(M-k) and its first two
-    derivatives in s.  ``alpha``: (m, M+1) coefficients; returns three (m,) arrays."""
+    """Bezier polynomial sum_k alpha_k C(M,k) s^k (1-s)^(M-k) and two derivatives.
+
+    Parameters
+    ----------
+    alpha : array_like, shape (m, M+1)
+        Coefficients, one row per polynomial.
+    s : float
+        The argument, 0 to 1 over a step.
+
+    Returns
+    -------
+    b, d1, d2 : ndarray, shape (m,)
+        The polynomials and their first and second derivatives in s.
+    """
     alpha = np.asarray(alpha, float)
     M = alpha.shape[1] - 1
     if M == 0:
@@ -154,13 +312,33 @@ def bezier(alpha, s):
 
 @dataclass
 class VirtualConstraints(OutputFamily):
-    """Bezier virtual constraints: y = H0 q - h_d(theta), theta = c . q + theta0,
-    h_d a Bezier polynomial of s = (theta - theta_start) / (theta_end - theta_start)
-    (Westervelt, Grizzle and Koditschek 2003).
+    """Bezier virtual constraints y = H0 q - h_d(theta).
 
-    H0: (m, n) selection of controlled combinations; alpha: (m, M+1) Bezier
-    coefficients (one column for constant references); c, theta0, theta_start,
-    theta_end: the phase variable and its range over a step."""
+    theta = c . q + theta0, and h_d is a Bezier polynomial of
+    s = (theta - theta_start) / (theta_end - theta_start) (Westervelt, Grizzle and
+    Koditschek 2003).
+
+    Parameters
+    ----------
+    H0 : array_like, shape (m, n)
+        Selection of the controlled combinations.
+    alpha : array_like, shape (m, M+1) or (m,)
+        Bezier coefficients [rad]; one column (or a vector) for constant references.
+    c : array_like, shape (n,), optional
+        Phase-variable direction; zero by default.
+    theta0 : float, optional
+        Phase-variable offset [rad].
+    theta_start, theta_end : float, optional
+        Range of the phase variable over a step [rad].
+    names : list of str, optional
+        Output names; ``y1``, ``y2``, ... by default.
+
+    Raises
+    ------
+    DesignError
+        If ``alpha`` or ``c`` does not fit ``H0``, or the phase has no range while
+        the references are not constant.
+    """
     H0: np.ndarray
     alpha: np.ndarray
     c: np.ndarray = None
@@ -198,9 +376,33 @@ class VirtualConstraints(OutputFamily):
         return self.H0.shape[1]
 
     def theta(self, q):
+        """The phase variable theta = c . q + theta0.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        float
+            theta [rad].
+        """
         return float(self.c @ q + self.theta0)
 
     def s(self, q):
+        """The normalized phase s = (theta - theta_start) / (theta_end - theta_start).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        float
+            s: 0 at the start of a step, 1 at its end.
+        """
         return (self.theta(q) - self.theta_start) / (self.theta_end - self.theta_start)
 
     def _hd(self, q):
@@ -209,17 +411,61 @@ class VirtualConstraints(OutputFamily):
         return b, d1 * k, d2 * k * k          # derivatives in theta
 
     def y(self, q):
+        """The outputs y(q) = H0 q - h_d(theta).
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (m,)
+            y [rad].
+        """
         q = np.asarray(q, float)
         return self.H0 @ q - self._hd(q)[0]
 
     def H(self, q):
-        """dy/dq = H0 - h_d'(theta) c'."""
+        """dy/dq = H0 - h_d'(theta) c'.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (m, n)
+            H(q).
+        """
         _, d1, _ = self._hd(np.asarray(q, float))
         return self.H0 - np.outer(d1, self.c)
 
     def evaluate(self, q, dq):
-        """(y, dy, H, curvature) with dy = H dq and curvature = (dH/dt) dq
-        = -h_d''(theta) (c . dq)^2, the part of y'' that does not see qdd."""
+        """Evaluate (y, dy, H, curvature), with dy = H dq.
+
+        The curvature (dH/dt) dq = -h_d''(theta) (c . dq)^2 is the part of y'' that
+        does not see qdd.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad].
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        y : ndarray, shape (m,)
+            The outputs [rad].
+        dy : ndarray, shape (m,)
+            Their rates H dq [rad/s].
+        H : ndarray, shape (m, n)
+            The output Jacobian dy/dq.
+        curvature : ndarray, shape (m,)
+            (dH/dt) dq [rad/s^2].
+        """
         q, dq = np.asarray(q, float), np.asarray(dq, float)
         b, d1, d2 = self._hd(q)
         H = self.H0 - np.outer(d1, self.c)
@@ -227,7 +473,18 @@ class VirtualConstraints(OutputFamily):
         return self.H0 @ q - b, H @ dq, H, -d2 * th_dot * th_dot
 
     def symbolic(self, q):
-        """y(q) as sympy expressions (for display and the Lie-derivative engine)."""
+        """y(q) as sympy expressions (for display and the Lie-derivative engine).
+
+        Parameters
+        ----------
+        q : sequence of sympy.Symbol
+            The coordinate symbols.
+
+        Returns
+        -------
+        sympy.Matrix, shape (m, 1)
+            The outputs.
+        """
         import sympy as sp
         q = sp.Matrix(q)
         H0 = sp.Matrix(self.H0.tolist()).applyfunc(sp.nsimplify)
@@ -240,7 +497,18 @@ class VirtualConstraints(OutputFamily):
         return H0 * q - hd
 
     def copy(self, **changes):
-        """A Bezier copy with some fields changed (``alpha=...``)."""
+        """A Bezier copy with some fields changed (``alpha=...``).
+
+        Parameters
+        ----------
+        **changes
+            Fields of :class:`VirtualConstraints` to replace.
+
+        Returns
+        -------
+        VirtualConstraints
+            The copy (always of this base class, also for a subclass).
+        """
         kw = dict(H0=self.H0.copy(), alpha=self.alpha.copy(), c=self.c.copy(),
                   theta0=self.theta0, theta_start=self.theta_start,
                   theta_end=self.theta_end, names=list(self.names))
@@ -248,11 +516,26 @@ class VirtualConstraints(OutputFamily):
         return VirtualConstraints(**kw)
 
     def kernel_form(self):
+        """These outputs as a :class:`KernelForm`.
+
+        Returns
+        -------
+        KernelForm
+            Contiguous copies of H0, alpha, c and the phase range.
+        """
         return KernelForm(np.ascontiguousarray(self.H0), np.ascontiguousarray(self.alpha),
                           np.ascontiguousarray(self.c),
                           np.array([self.theta0, self.theta_start, self.theta_end], float))
 
     def to_data(self):
+        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back.
+
+        Returns
+        -------
+        dict
+            ``kind``, ``H0``, ``alpha``, ``c``, ``theta0``, ``theta_start``,
+            ``theta_end`` and ``names``.
+        """
         return {"kind": self.kind, "H0": self.H0.tolist(), "alpha": self.alpha.tolist(),
                 "c": self.c.tolist(), "theta0": float(self.theta0),
                 "theta_start": float(self.theta_start), "theta_end": float(self.theta_end),
@@ -260,6 +543,25 @@ class VirtualConstraints(OutputFamily):
 
     @classmethod
     def from_data(cls, data, dof):
+        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model.
+
+        Parameters
+        ----------
+        data : dict
+            The data.
+        dof : int
+            Number of links of the model.
+
+        Returns
+        -------
+        VirtualConstraints
+            The outputs.
+
+        Raises
+        ------
+        DesignError
+            If the outputs are written for another dof, or do not fit together.
+        """
         out = cls(np.array(data["H0"]), np.array(data["alpha"]), c=np.array(data["c"]),
                   theta0=data.get("theta0", 0.0), theta_start=data["theta_start"],
                   theta_end=data["theta_end"], names=data.get("names", []))
@@ -269,13 +571,39 @@ class VirtualConstraints(OutputFamily):
 
     @classmethod
     def default(cls, dof):
+        """The starting Bezier outputs of :func:`bezier_outputs`.
+
+        Parameters
+        ----------
+        dof : int
+            Number of links, 3 or 5.
+
+        Returns
+        -------
+        VirtualConstraints
+            The outputs.
+        """
         return bezier_outputs(dof)
 
 
 class ThesisOutputs(VirtualConstraints):
-    """The thesis's outputs h = H0 q - q_ref with constant references: (2.113) for
-    dof 3, (2.116) for dof 5 (shape coordinates); a Bezier polynomial of degree 0.
-    ``refs`` overrides reference angles (names as in :data:`THESIS_REFS`)."""
+    """The thesis's outputs h = H0 q - q_ref with constant references.
+
+    (2.113) for dof 3, (2.116) for dof 5 (shape coordinates); a Bezier polynomial of
+    degree 0.
+
+    Parameters
+    ----------
+    dof : {3, 5}
+        Number of links.
+    refs : dict, optional
+        Overrides reference angles [rad] (names as in :data:`THESIS_REFS`).
+
+    Raises
+    ------
+    DesignError
+        For a dof other than 3 or 5, or an unknown reference name.
+    """
 
     kind: ClassVar[str] = "thesis"
 
@@ -302,26 +630,77 @@ class ThesisOutputs(VirtualConstraints):
         super().__init__(H0, alpha, names=names)
 
     def to_data(self):
+        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back.
+
+        Returns
+        -------
+        dict
+            ``kind`` and ``refs`` (the reference angles).
+        """
         return {"kind": self.kind, "refs": dict(self.refs)}
 
     @classmethod
     def from_data(cls, data, dof):
+        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model.
+
+        Parameters
+        ----------
+        data : dict
+            The data; ``refs`` is optional.
+        dof : {3, 5}
+            Number of links.
+
+        Returns
+        -------
+        ThesisOutputs
+            The outputs.
+        """
         return cls(dof, data.get("refs"))
 
     @classmethod
     def default(cls, dof):
+        """The thesis's outputs with the references of :data:`THESIS_REFS`.
+
+        Parameters
+        ----------
+        dof : {3, 5}
+            Number of links.
+
+        Returns
+        -------
+        ThesisOutputs
+            The outputs.
+        """
         return cls(dof)
 
 
 def thesis_outputs(dof, refs=None):
-    """The thesis's outputs: (2.113) for dof 3, (2.116) for dof 5 (shape coordinates),
-    a :class:`ThesisOutputs`.  ``refs`` overrides the reference angles."""
+    """The thesis's outputs: (2.113) for dof 3, (2.116) for dof 5 (shape coordinates).
+
+    Parameters
+    ----------
+    dof : {3, 5}
+        Number of links.
+    refs : dict, optional
+        Overrides the reference angles [rad].
+
+    Returns
+    -------
+    ThesisOutputs
+        The outputs.
+
+    Raises
+    ------
+    DesignError
+        For a dof other than 3 or 5, or an unknown reference name.
+    """
     return ThesisOutputs(dof, refs)
 
 
 def bezier_outputs(dof, step_angle=0.25, torso=0.1, degree=4, knee=0.35):
-    """A starting point for walking gaits with Bezier virtual constraints (shape
-    coordinates, Westervelt et al. 2003).  The phase variable theta is the stance
+    """A starting point for walking gaits with Bezier virtual constraints.
+
+    Shape coordinates, Westervelt et al. 2003.  The phase variable theta is the stance
     leg's orientation (hip -> stance foot, clockwise from up), which grows from
     pi - step_angle to pi + step_angle as the hip passes over the foot.
 
@@ -329,7 +708,31 @@ def bezier_outputs(dof, step_angle=0.25, torso=0.1, degree=4, knee=0.35):
     leg: h_d goes from pi + step_angle to pi - step_angle.
     dof 5: the swing thigh mirrors the stance leg, the stance knee stays straight,
     the swing knee bends by ``knee`` mid-step to clear the ground, the torso is held.
-    The coefficients are plain numbers to edit or optimize (:mod:`biped_course.gait`)."""
+    The coefficients are plain numbers to edit or optimize (:mod:`biped_course.gait`).
+
+    Parameters
+    ----------
+    dof : {3, 5}
+        Number of links.
+    step_angle : float, optional
+        Half the range of the phase variable over a step [rad].
+    torso : float, optional
+        Torso angle to hold [rad].
+    degree : int, optional
+        Degree of the Bezier polynomials.
+    knee : float, optional
+        Largest bend of the swing knee, mid-step (dof 5) [rad].
+
+    Returns
+    -------
+    VirtualConstraints
+        The outputs.
+
+    Raises
+    ------
+    DesignError
+        For a dof other than 3 or 5.
+    """
     a = step_angle
     lin = np.linspace(np.pi + a, np.pi - a, degree + 1)
     if dof == 3:
