@@ -25,17 +25,48 @@ METHODS = ("rk4", *IVP_METHODS)
 
 
 def check_method(method):
-    """Return ``method`` if it is one of :data:`METHODS`, else raise
-    ``SimulationError`` naming it."""
+    """Validate an integrator name.
+
+    Parameters
+    ----------
+    method : str
+        "rk4" (any case) or one of scipy's :data:`IVP_METHODS`.
+
+    Returns
+    -------
+    str
+        ``method`` itself.
+
+    Raises
+    ------
+    SimulationError
+        Naming ``method``, if it is not one of :data:`METHODS`.
+    """
     if not isinstance(method, str) or (method.lower() != "rk4" and method not in IVP_METHODS):
         raise SimulationError(f"unknown method {method!r}: use 'rk4' or one of {IVP_METHODS}")
     return method
 
 
 def jacobian(f, x, eps=1e-6):
-    """Central-difference Jacobian of a map ``f(x)``, the step ``eps`` scaled per
-    coordinate by max(1, |x_i|).  Used for the return map (Poincare) and for the
-    closed loop's linearization (the RK4 step check)."""
+    """Central-difference Jacobian of a map ``f(x)``.
+
+    The step ``eps`` is scaled per coordinate by max(1, |x_i|).  Used for the return
+    map (Poincare) and for the closed loop's linearization (the RK4 step check).
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x) ->`` array of the same length as ``x``.
+    x : array_like, shape (n,)
+        Where to linearize.
+    eps : float, optional
+        Relative step.
+
+    Returns
+    -------
+    ndarray, shape (n, n)
+        df/dx at ``x``.
+    """
     x = np.asarray(x, float)
     n = len(x)
     J = np.empty((n, n))
@@ -51,7 +82,24 @@ class Phase:
     """One continuous phase: samples ``t``, ``x`` (rows), and how it ended.
 
     ``status``: 'impact', 'timeout', or a reason a ``check`` gave (e.g. 'fall').
-    ``t_event``, ``x_event``: the state where it ended (the pre-impact state)."""
+    ``t_event``, ``x_event``: the state where it ended (the pre-impact state).
+
+    Parameters
+    ----------
+    t : ndarray, shape (k,)
+        Sample times [s].
+    x : ndarray, shape (k, n)
+        States, one row per sample.
+    status : str
+        How the phase ended: 'impact', 'timeout', 'diverged' or a ``check`` reason.
+    t_event : float
+        Time the phase ended [s].
+    x_event : ndarray, shape (n,)
+        State where it ended (the pre-impact state for an impact).
+    info : dict, optional
+        Extra data, e.g. ``x_plus`` (the post-impact state) set by
+        :meth:`HybridSystem.simulate`.
+    """
     t: np.ndarray
     x: np.ndarray
     status: str
@@ -61,6 +109,24 @@ class Phase:
 
 
 def rk4_step(f, t, x, dt):
+    """One classical Runge-Kutta (RK4) step.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t, x) -> dx/dt``.
+    t : float
+        Time at the start of the step [s].
+    x : ndarray
+        State at the start of the step.
+    dt : float
+        Step length [s].
+
+    Returns
+    -------
+    ndarray
+        The state at ``t + dt``.
+    """
     k1 = f(t, x)
     k2 = f(t + dt / 2, x + dt / 2 * k1)
     k3 = f(t + dt / 2, x + dt / 2 * k2)
@@ -109,13 +175,51 @@ class HybridSystem:
         self.name = name              # step would be missed, so steps stay short
 
     def step_length(self, x_event):
-        """The distance covered by the step that ended at ``x_event`` [m] (NaN when
-        the system was built without ``step_length``)."""
+        """The distance covered by the step that ended at ``x_event``.
+
+        Parameters
+        ----------
+        x_event : ndarray
+            The pre-impact state.
+
+        Returns
+        -------
+        float
+            The distance [m]; NaN when the system was built without ``step_length``.
+        """
         return float("nan") if self._step_length is None else float(self._step_length(x_event))
 
     # -- one phase -----------------------------------------------------------
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
-        """Integrate from (t0, x0) to the next accepted impact (or a stop)."""
+        """Integrate from (t0, x0) to the next accepted impact (or a stop).
+
+        Settings left as None take the system's defaults.
+
+        Parameters
+        ----------
+        x0 : array_like
+            Initial state.
+        t0 : float, optional
+            Initial time [s].
+        method : str, optional
+            Integrator, one of :data:`METHODS`.
+        Ts : float, optional
+            Sampling period (the RK4 step) [s].
+        rtol, atol : float, optional
+            Tolerances of ``solve_ivp``.
+        t_max : float, optional
+            The longest the phase may take [s].
+
+        Returns
+        -------
+        Phase
+            The samples and how the phase ended.
+
+        Raises
+        ------
+        SimulationError
+            For an unknown method.
+        """
         method = method or self.method
         Ts = Ts or self.Ts
         t_max = self.t_max if t_max is None else t_max
@@ -215,8 +319,25 @@ class HybridSystem:
 
     # -- many phases ---------------------------------------------------------
     def simulate(self, x0, n_impacts, t0=0.0, **kw):
-        """Phases and resets, up to ``n_impacts`` impacts or a stop.  Returns the list
-        of :class:`Phase`; each phase's ``info['x_plus']`` is its post-impact state."""
+        """Simulate phases and resets, up to ``n_impacts`` impacts or a stop.
+
+        Parameters
+        ----------
+        x0 : array_like
+            Initial state.
+        n_impacts : int
+            Most impacts (phases) to simulate.
+        t0 : float, optional
+            Initial time [s].
+        **kw
+            Integrator settings of :meth:`phase`.
+
+        Returns
+        -------
+        list of Phase
+            One per phase; each impact phase's ``info['x_plus']`` is its post-impact
+            state.
+        """
         phases = []
         t, x = t0, np.asarray(x0, float)
         for _ in range(n_impacts):
@@ -230,8 +351,27 @@ class HybridSystem:
         return phases
 
     def return_map(self, x, **kw):
-        """P(x): the post-impact state after one phase from the post-impact state x,
-        and the phase's duration.  Raises ``NoImpactError`` when no impact comes."""
+        """Evaluate the return map P(x) over one phase.
+
+        Parameters
+        ----------
+        x : array_like
+            A post-impact state.
+        **kw
+            Integrator settings of :meth:`phase`.
+
+        Returns
+        -------
+        x_next : ndarray
+            The post-impact state after one phase from ``x``.
+        duration : float
+            The phase's duration [s].
+
+        Raises
+        ------
+        NoImpactError
+            When the phase ends without an impact.
+        """
         ph = self.phase(x, 0.0, **kw)
         if ph.status != "impact":
             raise NoImpactError(f"no impact from this state: the phase ended by "

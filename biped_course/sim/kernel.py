@@ -22,8 +22,18 @@ TEMPLATE = Path(__file__).with_name("kernel_template.py")
 
 
 def kernel(model):
-    """The compiled kernel module of a :class:`~biped_course.model.numeric.NumericModel`
-    (its ``flow``, ``rk4_phase`` and ``check_fall``)."""
+    """Load the compiled kernel module of a model, writing it first if missing.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model (:class:`~biped_course.model.numeric.NumericModel`).
+
+    Returns
+    -------
+    module
+        The kernel, with its ``flow``, ``rk4_phase`` and ``check_fall``.
+    """
     key = codegen.model_key(model.dof, model.coords, model.convention)
     ensure_generated(model.dof, model.coords, model.convention)
     folder = codegen.cache_dir(key)

@@ -26,9 +26,10 @@ class StopReason(enum.Enum):
 class Outcome:
     """The end of a walk.
 
-    Attributes
+    Parameters
     ----------
     reason : StopReason
+        Why the walk stopped.
     step : int
         For WALKED the number of steps asked for; otherwise the (1-based) step in which
         the walk stopped.
@@ -64,8 +65,13 @@ class Outcome:
         return self.reason is StopReason.FALL
 
     def sentence(self):
-        """The outcome in words, e.g. "the robot fell at step 2 (t = 0.810 s): the hip
-        dropped below 0.5 m"."""
+        """The outcome in words.
+
+        Returns
+        -------
+        str
+            E.g. "the robot fell at step 2 (t = 0.810 s): the hip dropped below 0.5 m".
+        """
         R = StopReason
         r, k = self.reason, self.step
         if r is R.WALKED:
