@@ -149,7 +149,8 @@ def _check_class(cls):
     constructor = _own_constructor(cls)
     params = []
     if constructor is not None:
-        params = [p for p in inspect.signature(cls).parameters]
+        # a parameter named _like_this is private (a dataclass's cache field)
+        params = [p for p in inspect.signature(cls).parameters if not p.startswith("_")]
     raises = False
     for name in ("__init__", "__new__", "__post_init__"):
         func = cls.__dict__.get(name)

@@ -19,6 +19,29 @@ from .hybrid import jacobian
 
 @dataclass
 class FixedPoint:
+    """A period-one gait: a fixed point of the return map, and its stability.
+
+    Parameters
+    ----------
+    x : ndarray
+        Post-impact state of the periodic gait.
+    eigenvalues : ndarray
+        Eigenvalues of the return map on the section (n - 1 of them).
+    period : float
+        Step time [s].
+    jacobian : ndarray
+        dP/dx in the full state (central differences).
+    eigenvalues_full : ndarray
+        eig(dP/dx), with the structural ~0.
+    step : float
+        The finite-difference step used.
+    iterations : int
+        Newton iterations taken.
+    residual : float
+        max |P(x) - x| at the returned x.
+    step_length : float, optional
+        Distance covered by one step [m]; NaN if unknown.
+    """
     x: np.ndarray                 # post-impact state of the periodic gait
     eigenvalues: np.ndarray       # of the return map on the section (n - 1 of them)
     period: float                 # step time [s]
@@ -44,8 +67,23 @@ class FixedPoint:
 
 
 def section_eigenvalues(J, rank_tol=1e-7):
-    """Eigenvalues of dP restricted to the section: dP maps into the tangent space of
-    the post-impact surface, spanned by its leading left singular vectors."""
+    """Eigenvalues of dP restricted to the section.
+
+    dP maps into the tangent space of the post-impact surface, spanned by its leading
+    left singular vectors.
+
+    Parameters
+    ----------
+    J : ndarray, shape (n, n)
+        dP/dx in the full state.
+    rank_tol : float, optional
+        Singular values below ``rank_tol`` times the largest count as zero.
+
+    Returns
+    -------
+    ndarray
+        The eigenvalues on the section (at most n - 1).
+    """
     U, s, _ = np.linalg.svd(J)
     r = int(np.sum(s > rank_tol * s[0]))
     r = min(r, len(s) - 1) if len(s) > 1 else r
@@ -58,7 +96,33 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
 
     ``system``: any :class:`~biped_course.sim.hybrid.HybridSystem`; ``x0``: a guess of the
     post-impact state.  ``phase_kw`` go to the integrator (method, Ts, rtol, atol).
-    Raises ``ConvergenceError`` when Newton does not converge (with the last residual)."""
+    Parameters
+    ----------
+    system : HybridSystem
+        Any :class:`~biped_course.sim.hybrid.HybridSystem`.
+    x0 : array_like
+        A guess of the post-impact state.
+    tol : float, optional
+        Convergence threshold on max |P(x) - x|.
+    max_iter : int, optional
+        Most Newton iterations.
+    eps : float, optional
+        Relative finite-difference step of the Jacobian.
+    **phase_kw
+        Integrator settings (method, Ts, rtol, atol).
+
+    Returns
+    -------
+    FixedPoint
+        The gait, its eigenvalues, period and step length.
+
+    Raises
+    ------
+    ConvergenceError
+        When Newton does not converge (with the last residual).
+    NoImpactError
+        When a step on the way never ends in an impact.
+    """
     def P(x):
         return system.return_map(x, **phase_kw)[0]
     x = np.asarray(x0, float).copy()
@@ -85,8 +149,26 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
 
 
 def iterate(system, x0, steps, **phase_kw):
-    """The sequence x_0, P(x_0), P^2(x_0), ... of post-impact states (stops early at a
-    fall).  Returns an array of shape (k + 1, n)."""
+    """The sequence x_0, P(x_0), P^2(x_0), ... of post-impact states.
+
+    Stops early when a step ends without an impact (a fall).
+
+    Parameters
+    ----------
+    system : HybridSystem
+        The system whose return map is iterated.
+    x0 : array_like, shape (n,)
+        Initial post-impact state.
+    steps : int
+        Most steps.
+    **phase_kw
+        Integrator settings (method, Ts, rtol, atol).
+
+    Returns
+    -------
+    ndarray, shape (k + 1, n)
+        The states, x_0 first; k <= ``steps``.
+    """
     xs = [np.asarray(x0, float)]
     for _ in range(steps):
         try:
@@ -110,8 +192,32 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
 
     ``system_factory``: a picklable zero-argument callable that builds the system in a
     worker process; ``directions``: two vectors; ``amplitudes``: two 1-D grids.  Runs
-    on the local cores with multiprocessing.  Returns a boolean array (len(a1),
-    len(a2)): True where the walker returned to x* within ``steps`` steps."""
+    on the local cores with multiprocessing.
+
+    Parameters
+    ----------
+    system_factory : callable
+        Picklable, no arguments; builds the system in a worker process.
+    x_star : ndarray, shape (n,)
+        The fixed point.
+    directions : pair of array_like
+        The perturbation directions d1, d2.
+    amplitudes : pair of array_like
+        The 1-D grids a1, a2.
+    steps : int, optional
+        Steps to walk from each perturbed state.
+    tol : float, optional
+        How close to x* counts as returned.
+    processes : int, optional
+        Worker processes; default min(cores, 2); 1 runs in this process.
+    **phase_kw
+        Integrator settings (method, Ts, rtol, atol).
+
+    Returns
+    -------
+    ndarray of bool, shape (len(a1), len(a2))
+        True where the walker returned to x* within ``steps`` steps.
+    """
     import multiprocessing as mp
     d1, d2 = (np.asarray(d, float) for d in directions)
     a1, a2 = (np.asarray(a, float) for a in amplitudes)

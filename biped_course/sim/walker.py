@@ -25,12 +25,34 @@ from .outcomes import Outcome, StopReason
 
 
 def rk4_amplification(z):
-    """|R(z)| of the RK4 stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24."""
+    """|R(z)| of the RK4 stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
+
+    Parameters
+    ----------
+    z : complex or array_like
+        lambda h: an eigenvalue times the step.
+
+    Returns
+    -------
+    float or ndarray
+        |R(z)|; RK4 is stable for that mode when it is at most 1.
+    """
     return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
 
 
 def rk4_max_step(lam):
-    """The largest h with |R(lam h)| <= 1 for a stable eigenvalue lam (Re < 0)."""
+    """The largest h with |R(lam h)| <= 1 for a stable eigenvalue lam (Re < 0).
+
+    Parameters
+    ----------
+    lam : complex
+        Eigenvalue of the linearized flow [1/s].
+
+    Returns
+    -------
+    float
+        The largest stable RK4 step [s], found by bisection.
+    """
     lo, hi = 0.0, 10.0 / max(abs(lam), 1e-300)
     for _ in range(60):
         mid = (lo + hi) / 2
@@ -43,7 +65,25 @@ def rk4_max_step(lam):
 
 @dataclass
 class Step:
-    """One completed or interrupted step."""
+    """One completed or interrupted step.
+
+    Parameters
+    ----------
+    index : int
+        Step number.
+    t0 : float
+        Time the step started [s].
+    duration : float
+        Duration [s].
+    status : str
+        How it ended ('impact', 'fall', 'timeout', ...).
+    length : float, optional
+        Stance-to-landing-foot distance [m].
+    F : ndarray, optional
+        Impact impulse [N s].
+    friction_ratio : float, optional
+        |F_x / F_y| of the impact (2.64).
+    """
     index: int
     t0: float
     duration: float
@@ -55,11 +95,45 @@ class Step:
 
 @dataclass
 class WalkResult:
-    """What a walk produced.  Samples every Ts: ``t``, ``q``, ``dq``, the controller's
-    torques ``M`` and the saturated inputs ``u``, outputs ``y`` and ``dy``, ``cond``
-    (of the decoupling matrix), ``step`` (index of the step a sample belongs to) and
-    ``stance_x`` (world x of the stance foot).  ``points`` and ``cog`` are world
-    positions, computed on first use."""
+    """What a walk produced.
+
+    Samples every Ts: ``t``, ``q``, ``dq``, the controller's torques ``M`` and the
+    saturated inputs ``u``, outputs ``y`` and ``dy``, ``cond`` (of the decoupling
+    matrix), ``step`` (index of the step a sample belongs to) and ``stance_x`` (world
+    x of the stance foot).  ``points`` and ``cog`` are world positions, computed on
+    first use.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker that walked.
+    t : ndarray, shape (N,)
+        Sample times [s].
+    q, dq : ndarray, shape (N, n)
+        Joint coordinates [rad] and velocities [rad/s].
+    M, u : ndarray, shape (N, m)
+        The controller's torques and the saturated inputs [N m].
+    y, dy : ndarray, shape (N, m)
+        Outputs [rad] and their rates [rad/s].
+    cond : ndarray, shape (N,)
+        Condition number of the decoupling matrix.
+    step : ndarray of int, shape (N,)
+        Index of the step each sample belongs to.
+    stance_x : ndarray, shape (N,)
+        World x of the stance foot [m].
+    steps : list of Step
+        The steps.
+    outcome : Outcome
+        How the walk ended.
+    x_final : ndarray
+        The state the next step would start from.
+    t_final : float
+        Time at the end [s].
+    stance_x_final : float
+        World x of the stance foot at the end [m].
+    wall_s : float, optional
+        Wall-clock time of the walk [s].
+    """
     walker: object
     t: np.ndarray
     q: np.ndarray
@@ -136,6 +210,14 @@ class WalkResult:
         return c
 
     def summary(self):
+        """The walk in a few numbers.
+
+        Returns
+        -------
+        dict
+            ``steps``, ``fell``, ``stop_reason``, ``period`` [s], ``speed`` [m/s],
+            ``wall_s`` and ``t_final`` [s].
+        """
         return {"steps": self.n_steps, "fell": self.fell, "stop_reason": self.stop_reason,
                 "period": self.period, "speed": self.speed, "wall_s": self.wall_s,
                 "t_final": self.t_final}
@@ -151,7 +233,38 @@ class Walker:
     straight leg scuffs the ground) is no false impact; ``fall_height``: the hip below
     this is a fall (default half the leg length); ``impact_rule``: 'crossing' (the
     foot's height crosses zero going down) or 'contact', the thesis's (2.75)
-    y_end <= 0, which also fires on a foot that starts below the ground."""
+    y_end <= 0, which also fires on a foot that starts below the ground.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model, in shape coordinates.
+    outputs : OutputFamily
+        The outputs (virtual constraints).
+    K : array_like, shape (m, 2m)
+        LQR gain.
+    u_max : float or array_like, optional
+        Torque saturation [N m]; None for none.
+    x_dead : float, optional
+        The dead zone [m]; default 5 % of the leg length.
+    fall_height : float, optional
+        The hip below this is a fall [m]; default half the leg length.
+    ground_tol : float, optional
+        How far below the ground a point may go before it counts as touching [m].
+    cond_max : float, optional
+        Condition number above which the decoupling matrix counts as singular.
+    impact_rule : {"crossing", "contact"}, optional
+        When a swing-foot contact is an impact.
+    name : str, optional
+        For messages.
+
+    Raises
+    ------
+    SimulationError
+        If the model is not in shape coordinates, or for an unknown impact rule.
+    DesignError
+        If the outputs or the gain do not fit the model.
+    """
 
     def __init__(self, model, outputs, K, u_max=None, x_dead=None, fall_height=None,
                  ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", name=""):
@@ -180,8 +293,18 @@ class Walker:
 
     # -- construction --------------------------------------------------------
     def with_(self, **changes):
-        """A copy with some of model / outputs / K / u_max / x_dead / fall_height
-        changed."""
+        """A copy with some of model / outputs / K / u_max / x_dead / fall_height changed.
+
+        Parameters
+        ----------
+        **changes
+            Constructor arguments of :class:`Walker` to replace.
+
+        Returns
+        -------
+        Walker
+            The new walker.
+        """
         kw = dict(model=self.model, outputs=self.outputs, K=self.K, u_max=self.u_max,
                   x_dead=self.x_dead, fall_height=self.fall_height,
                   ground_tol=self.ground_tol, cond_max=self.cond_max,
@@ -226,7 +349,27 @@ class Walker:
         return np.concatenate([dq, self.model.accel(q, dq, u)])
 
     def flow(self, t, x, out=None):
-        """dx/dt of the controlled swing phase.  Raises SingularDecouplingError."""
+        """dx/dt of the controlled swing phase.
+
+        Parameters
+        ----------
+        t : float
+            Time [s].
+        x : ndarray, shape (2n,)
+            State [q; dq] ([rad], [rad/s]).
+        out : ndarray, shape (4m + 1,), optional
+            Filled with [M, u, y, dy, cond] at this state.
+
+        Returns
+        -------
+        ndarray, shape (2n,)
+            [dq; ddq].
+
+        Raises
+        ------
+        SingularDecouplingError
+            Where the decoupling matrix is singular.
+        """
         out = np.empty(4 * self.outputs.m + 1) if out is None else out
         x = np.asarray(x, float)
         if self._form is None:
@@ -238,12 +381,38 @@ class Walker:
         return dx
 
     def closed_loop_eigenvalues(self, x, eps=1e-6):
-        """Eigenvalues of the linearized closed-loop flow at x (central differences)."""
+        """Eigenvalues of the linearized closed-loop flow at x (central differences).
+
+        Parameters
+        ----------
+        x : ndarray, shape (2n,)
+            State [q; dq] ([rad], [rad/s]).
+        eps : float, optional
+            Relative finite-difference step.
+
+        Returns
+        -------
+        ndarray, shape (2n,)
+            The eigenvalues [1/s].
+        """
         return np.linalg.eigvals(jacobian(lambda z: self.flow(0, z), x, eps))
 
     def check_rk4_step(self, x, Ts):
-        """Raise IntegratorStepError if fixed-step RK4 with Ts is unstable for a stable
-        mode of the closed loop at x (|R(lam Ts)| > 1 with Re lam < 0)."""
+        """Check that fixed-step RK4 with Ts is stable for the closed loop at x.
+
+        Parameters
+        ----------
+        x : ndarray, shape (2n,)
+            State [q; dq] ([rad], [rad/s]).
+        Ts : float
+            The RK4 step [s].
+
+        Raises
+        ------
+        IntegratorStepError
+            If a stable mode of the closed loop at x has |R(lam Ts)| > 1 (Re lam < 0);
+            the message gives the largest safe step.
+        """
         lam = self.closed_loop_eigenvalues(x)
         bad = [v for v in lam if v.real < 0 and rk4_amplification(v * Ts) > 1 + 1e-9]
         if bad:
@@ -264,7 +433,35 @@ class Walker:
         return CO
 
     def phase(self, x0, Ts=1e-3, tstep=2.0, method="rk4", rtol=1e-8, atol=1e-10):
-        """One swing phase from x0: returns (Phase, controller samples CO, fell_point)."""
+        """Simulate one swing phase from x0.
+
+        Parameters
+        ----------
+        x0 : array_like, shape (2n,)
+            Initial state [q; dq].
+        Ts : float, optional
+            Sampling period (the RK4 step) [s].
+        tstep : float, optional
+            The longest the step may take [s].
+        method : str, optional
+            Integrator, one of :data:`~biped_course.sim.hybrid.METHODS`.
+        rtol, atol : float, optional
+            Tolerances of ``solve_ivp``.
+
+        Returns
+        -------
+        phase : Phase
+            The samples and how the phase ended.
+        CO : ndarray, shape (k, 4m + 1)
+            Controller samples [M, u, y, dy, cond] per state sample.
+        fell_point : int
+            Index of the point that fell, or -1.
+
+        Raises
+        ------
+        SimulationError
+            For an unknown method.
+        """
         x0 = np.asarray(x0, float)
         m = self.outputs.m
         sw, hip = self.model.swing_foot_index, self.model.hip
@@ -299,12 +496,30 @@ class Walker:
         return int(kernel_template.check_fall(*args))
 
     def hybrid_system(self):
-        """This walker as a :class:`WalkerSystem` (a HybridSystem, for poincare and
-        solve_ivp)."""
+        """This walker as a :class:`WalkerSystem` (a HybridSystem).
+
+        For Poincare analysis and ``solve_ivp`` integration.
+
+        Returns
+        -------
+        WalkerSystem
+            The walker as a hybrid system.
+        """
         return WalkerSystem(self)
 
     def reset(self, x):
-        """Impact map and relabelling (2.66)-(2.72) on x = [q; dq]."""
+        """Impact map and relabelling (2.66)-(2.72) on x = [q; dq].
+
+        Parameters
+        ----------
+        x : ndarray, shape (2n,)
+            Pre-impact state.
+
+        Returns
+        -------
+        ndarray, shape (2n,)
+            Post-impact state, relabelled.
+        """
         n = self.model.dof
         r = self.model.impact(x[:n], x[n:])
         return np.concatenate([r.q, r.dq])
@@ -452,11 +667,18 @@ class Walker:
 
 
 class WalkerSystem(HybridSystem):
-    """A :class:`Walker` as a generic :class:`~biped_course.sim.hybrid.HybridSystem`:
-    the guard is the swing foot's height, accepted ahead of the dead zone; a fall
+    """A :class:`Walker` as a generic :class:`~biped_course.sim.hybrid.HybridSystem`.
+
+    The guard is the swing foot's height, accepted ahead of the dead zone; a fall
     stops a phase; the reset is the impact map.  Fixed-step RK4 phases run the
     walker's compiled kernel, so Poincare analysis sees the same walk as
-    :meth:`Walker.walk`."""
+    :meth:`Walker.walk`.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker.
+    """
 
     def __init__(self, walker):
         self.walker = w = walker
@@ -480,6 +702,33 @@ class WalkerSystem(HybridSystem):
                          name=w.name)
 
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
+        """Integrate one swing phase, with the compiled kernel for RK4.
+
+        Parameters
+        ----------
+        x0 : array_like
+            Initial state [q; dq].
+        t0 : float, optional
+            Initial time [s].
+        method : str, optional
+            Integrator; default "rk4".
+        Ts : float, optional
+            Sampling period [s]; default 1 ms.
+        rtol, atol : float, optional
+            Tolerances of ``solve_ivp``.
+        t_max : float, optional
+            The longest the phase may take [s]; default 2 s.
+
+        Returns
+        -------
+        Phase
+            The samples and how the phase ended.
+
+        Raises
+        ------
+        SimulationError
+            For an unknown method.
+        """
         method = check_method(method or "rk4")
         if method.lower() == "rk4" and self.walker.compiled:
             ph, _, _ = self.walker.phase(x0, Ts or 1e-3, t_max or 2.0, "rk4")
