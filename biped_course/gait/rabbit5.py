@@ -16,7 +16,20 @@ PI = np.pi
 
 
 def outputs(step_angle=0.25, torso=0.25):
-    """Bezier constraints of degree 5 (see the module docstring)."""
+    """Bezier constraints of degree 5 (see the module docstring).
+
+    Parameters
+    ----------
+    step_angle : float, optional
+        Half the range of the phase variable over a step [rad].
+    torso : float, optional
+        Torso lean to hold [rad].
+
+    Returns
+    -------
+    VirtualConstraints
+        The outputs.
+    """
     a = step_angle
     out = bezier_outputs(5, step_angle=a, torso=torso, degree=5)
     out.alpha[1] = [PI + a, PI + a - 0.2, PI - a - 0.15, PI - a - 0.1, PI - a - 0.05, PI - a]
@@ -25,7 +38,20 @@ def outputs(step_angle=0.25, torso=0.25):
 
 
 def pose(step_angle=0.25, torso=0.25):
-    """Right after an impact: straight legs spread by 2 step_angle, torso at its lean."""
+    """Right after an impact: straight legs spread by 2 step_angle, torso at its lean.
+
+    Parameters
+    ----------
+    step_angle : float, optional
+        Half the angle between the legs [rad].
+    torso : float, optional
+        Torso lean [rad].
+
+    Returns
+    -------
+    ndarray, shape (5,)
+        The pose in shape coordinates [rad].
+    """
     a = step_angle
     return np.array([0.0, PI - a - torso, PI + a - torso, 0.0, torso])
 

@@ -30,7 +30,7 @@ _REGISTRY: dict = {}
 class WalkerSpec:
     """Everything specific to one walker.
 
-    Attributes
+    Parameters
     ----------
     name : str
         The registry key ("walk3").
@@ -52,6 +52,8 @@ class WalkerSpec:
         An explicit initial state (used when ``pose`` is None).
     zmax, vmax : list
         LQR bounds (2.131); ``K`` a fixed gain instead (e.g. the printed (2.134)).
+    K : list, optional
+        A fixed LQR gain, used instead of designing one from ``zmax``, ``vmax``.
     u_max : float, optional
         Torque saturation [N m].
     impact_rule : {"crossing", "contact"}
@@ -87,12 +89,40 @@ class WalkerSpec:
     default: bool = False
 
     def output_args(self, design):
-        """The design parameters that ``outputs`` takes (all but ``theta_dot``)."""
+        """The design parameters that ``outputs`` takes (all but ``theta_dot``).
+
+        Parameters
+        ----------
+        design : dict
+            Design parameters.
+
+        Returns
+        -------
+        dict
+            ``design`` without ``theta_dot``.
+        """
         return {k: v for k, v in design.items() if k != "theta_dot"}
 
     def gait(self, **design):
-        """The gait as plain data (a dict :func:`build` accepts), with design
-        parameters changed by keyword."""
+        """The gait as plain data (a dict :func:`build` accepts).
+
+        Parameters
+        ----------
+        **design
+            Design parameters to change.
+
+        Returns
+        -------
+        dict
+            ``name``, ``dof``, ``convention``, ``params``, ``outputs`` (as data),
+            ``design``, ``zmax``, ``vmax``, ``K``, ``u_max``, ``impact_rule``, ``q0``,
+            ``dq0`` and ``how``.
+
+        Raises
+        ------
+        WalkerError
+            For a design parameter the walker does not have.
+        """
         d = {**self.design, **design}
         unknown = set(design) - set(self.design)
         if unknown:
@@ -112,7 +142,24 @@ class WalkerSpec:
 
 
 def register(spec):
-    """Add a walker to the registry (replacing one of the same name); returns it."""
+    """Add a walker to the registry, replacing one of the same name.
+
+    Parameters
+    ----------
+    spec : WalkerSpec
+        The walker.
+
+    Returns
+    -------
+    WalkerSpec
+        ``spec`` itself.
+
+    Raises
+    ------
+    WalkerError
+        If ``spec`` is not a :class:`WalkerSpec`, has neither a pose function nor
+        q0 and dq0, or has neither zmax and vmax nor a gain K.
+    """
     if not isinstance(spec, WalkerSpec):
         raise WalkerError(f"register() takes a WalkerSpec, not {type(spec).__name__}")
     if spec.pose is None and (spec.q0 is None or spec.dq0 is None):
@@ -124,12 +171,34 @@ def register(spec):
 
 
 def unregister(name):
-    """Remove a walker from the registry."""
+    """Remove a walker from the registry.
+
+    Parameters
+    ----------
+    name : str
+        The walker's name; an unknown name is ignored.
+    """
     _REGISTRY.pop(name, None)
 
 
 def spec(name):
-    """The :class:`WalkerSpec` registered as ``name``."""
+    """The :class:`WalkerSpec` registered as ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered walker name.
+
+    Returns
+    -------
+    WalkerSpec
+        The walker.
+
+    Raises
+    ------
+    WalkerError
+        For an unknown name.
+    """
     try:
         return _REGISTRY[name]
     except KeyError:
@@ -137,18 +206,54 @@ def spec(name):
 
 
 def names(dof=None):
-    """Registered walker names (of one dof), in registration order."""
+    """Registered walker names (of one dof), in registration order.
+
+    Parameters
+    ----------
+    dof : int, optional
+        Only walkers of this dof; None for all.
+
+    Returns
+    -------
+    list of str
+        The names.
+    """
     return [n for n, s in _REGISTRY.items() if dof is None or s.dof == dof]
 
 
 def dofs():
-    """The dofs that have a walker, sorted."""
+    """The dofs that have a walker, sorted.
+
+    Returns
+    -------
+    list of int
+        The dofs.
+    """
     return sorted({s.dof for s in _REGISTRY.values()})
 
 
 def default_walker(dof, convention="physical"):
-    """The name of the default walker of a dof and convention: the one marked
-    ``default``, else the first registered; ``WalkerError`` when there is none."""
+    """The name of the default walker of a dof and convention.
+
+    That is the one marked ``default``, else the first registered.
+
+    Parameters
+    ----------
+    dof : int
+        Number of links.
+    convention : {"physical", "thesis"}
+        Model convention.
+
+    Returns
+    -------
+    str
+        The walker's name.
+
+    Raises
+    ------
+    WalkerError
+        When there is no walker of that dof and convention.
+    """
     cands = [s for s in _REGISTRY.values() if s.dof == dof and s.convention == convention]
     if not cands:
         raise WalkerError(f"no walker for dof {dof} in the {convention} convention: "
@@ -157,13 +262,44 @@ def default_walker(dof, convention="physical"):
 
 
 def on_constraints(out, q, theta_dot):
-    """A velocity on the constraint surface (H dq = 0) with phase rate theta_dot."""
+    """A velocity on the constraint surface (H dq = 0) with phase rate theta_dot.
+
+    Parameters
+    ----------
+    out : VirtualConstraints
+        The outputs (with a phase variable c . q + theta0).
+    q : array_like, shape (n,)
+        The pose [rad].
+    theta_dot : float
+        The phase rate c . dq [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        dq [rad/s].
+    """
     A = np.vstack([out.H(q), out.c])
     return np.linalg.solve(A, np.r_[np.zeros(out.m), theta_dot])
 
 
 def gait(name):
-    """The gait of a registered walker as plain data (a deep copy: edit it freely)."""
+    """The gait of a registered walker as plain data (a deep copy: edit it freely).
+
+    Parameters
+    ----------
+    name : str
+        A registered walker name.
+
+    Returns
+    -------
+    dict
+        The gait, as :meth:`WalkerSpec.gait` gives it.
+
+    Raises
+    ------
+    WalkerError
+        For an unknown name.
+    """
     return spec(name).gait()
 
 
@@ -205,16 +341,52 @@ def build(name_or_gait, **changes):
 
 
 def walk(name="walk3", steps=10, **kw):
-    """Walk a registered gait from its initial state: ``walk('rabbit5', 100)``."""
+    """Walk a registered gait from its initial state: ``walk('rabbit5', 100)``.
+
+    Parameters
+    ----------
+    name : str, optional
+        A registered walker name.
+    steps : int, optional
+        The most steps to walk.
+    **kw
+        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+
+    Returns
+    -------
+    WalkResult
+        The walk.
+    """
     w = build(name)
     return w.walk(steps, w.gait["q0"], w.gait["dq0"], **kw)
 
 
 def clearance(model, out, x_dead=0.0, samples=41):
-    """Lowest swing-foot height along the constraint surface for s in (0.05, 0.95)
-    while the foot is ahead of the dead zone (x > x_dead), and the profile (s, foot x,
-    foot y) -- a kinematic check, no simulation.  (A straight leg must scuff while the
-    legs pass each other; that part is the dead zone's.)"""
+    """Lowest swing-foot height along the constraint surface, and its profile.
+
+    The height is the lowest for s in (0.05, 0.95) while the foot is ahead of the dead
+    zone (x > x_dead); the profile is (s, foot x, foot y) -- a kinematic check, no
+    simulation.  (A straight leg must scuff while the legs pass each other; that part
+    is the dead zone's.)
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model.
+    out : VirtualConstraints
+        The outputs; H0 and c together must fix q.
+    x_dead : float, optional
+        The dead zone [m].
+    samples : int, optional
+        Number of values of s in [0, 1].
+
+    Returns
+    -------
+    clearance : float
+        The lowest swing-foot height [m]; inf if no sample qualifies.
+    profile : ndarray, shape (samples, 3)
+        Rows (s, foot x [m], foot y [m]).
+    """
     A = np.vstack([out.H0, out.c])
     prof = []
     for s in np.linspace(0, 1, samples):
@@ -251,6 +423,11 @@ def find_gait(walker, values=None, warmup=20, **design):
         One row per value: the value (under the scanned key), ``clearance``,
         ``walked``, and where it walked ``fixed_point``, ``eigenvalues``,
         ``spectral_radius``, ``period``, ``speed``; the most stable first.
+
+    Raises
+    ------
+    WalkerError
+        For an unknown walker, or one without a gait search.
     """
     from ..sim.poincare import fixed_point
     name = default_walker(walker) if isinstance(walker, (int, np.integer)) else walker

@@ -13,7 +13,13 @@ from .registry import WalkerSpec, register
 
 
 def outputs():
-    """The outputs (2.113): y = [q3 - q3ref; q2 - q2ref]."""
+    """The outputs (2.113): y = [q3 - q3ref; q2 - q2ref].
+
+    Returns
+    -------
+    ThesisOutputs
+        The thesis's dof-3 outputs.
+    """
     return thesis_outputs(3)
 
 

@@ -10,7 +10,13 @@ from .registry import WalkerSpec, register
 
 
 def outputs():
-    """The outputs (2.116): y = [q1; q3 - q3ref; q4 - q4ref; q5 - q5ref]."""
+    """The outputs (2.116): y = [q1; q3 - q3ref; q4 - q4ref; q5 - q5ref].
+
+    Returns
+    -------
+    ThesisOutputs
+        The thesis's dof-5 outputs.
+    """
     return thesis_outputs(5)
 
 

@@ -17,15 +17,44 @@ PI = np.pi
 
 
 def outputs(step_angle=0.3, torso=0.2, lead=0.05):
-    """Bezier constraints of degree 4: torso at ``torso``, swing leg mirroring the
-    stance leg with its fourth coefficient led by ``lead`` [rad]."""
+    """Bezier constraints of degree 4, torso held and swing leg mirroring the stance leg.
+
+    Parameters
+    ----------
+    step_angle : float, optional
+        Half the range of the phase variable over a step [rad].
+    torso : float, optional
+        Torso lean to hold [rad].
+    lead : float, optional
+        How far the swing leg's fourth coefficient leads the mirror image [rad].
+
+    Returns
+    -------
+    VirtualConstraints
+        The outputs.
+    """
     out = bezier_outputs(3, step_angle=step_angle, torso=torso, degree=4)
     out.alpha[1, 3] -= lead
     return out
 
 
 def pose(step_angle=0.3, torso=0.2, lead=0.05):
-    """Right after an impact: legs spread by 2 step_angle, both feet on the ground."""
+    """Right after an impact: legs spread by 2 step_angle, both feet on the ground.
+
+    Parameters
+    ----------
+    step_angle : float, optional
+        Half the angle between the legs [rad].
+    torso : float, optional
+        Torso lean [rad].
+    lead : float, optional
+        Unused here; taken so that ``pose`` accepts the same design as ``outputs``.
+
+    Returns
+    -------
+    ndarray, shape (3,)
+        The pose in shape coordinates [rad].
+    """
     a = step_angle
     return np.array([PI - a - torso, PI + a - torso, torso])
 
