@@ -32,6 +32,13 @@ def _model_args(p, dofs=None):
 
 
 def build_parser():
+    """Build the command line's argument parser, one subcommand per task.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser of ``python -m biped_course``.
+    """
     ap = _Parser(prog="python -m biped_course",
                  description="biped_course: models, controllers and walks of planar bipeds")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -80,6 +87,25 @@ def build_parser():
 
 
 def main(argv=None):
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments; None takes ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status: 0 on success, 2 when the input or the robot is at fault
+        (the error is reported, not raised).
+
+    Raises
+    ------
+    ValueError
+        Raised inside for a bad ``--steps`` or a gait that does not walk its warm-up
+        steps; caught and reported with exit status 2.
+    """
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
