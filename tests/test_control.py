@@ -159,6 +159,69 @@ def test_lqr_with_cross_term_matches_python_control():
     np.testing.assert_allclose(np.sort(ours.poles.real), np.sort(np.real(E)), rtol=1e-7)
 
 
+def test_lqr_scalar_cross_term_closed_form():
+    """x' = a x + b u with cost q x^2 + r u^2 + 2 n x u: the Riccati equation
+    b^2 P^2 + 2 (b n - a r) P + (n^2 - q r) = 0 has the positive root below, and
+    K = (b P + n) / r.  r != 1 so that R^-1 must multiply N' too."""
+    a, b, q, r, n = 0.7, 2.0, 3.0, 0.25, 0.4
+    P = ((a * r - b * n) + np.sqrt((a * r - b * n) ** 2 - b ** 2 * (n ** 2 - q * r))) / b ** 2
+    K = (b * P + n) / r
+    res = lqr.lqr([[a]], [[b]], [[q]], [[r]], [[n]])
+    assert res.P[0, 0] == pytest.approx(P, rel=1e-10), f"Riccati P {res.P} vs closed form {P}"
+    assert res.K[0, 0] == pytest.approx(K, rel=1e-10), f"gain K {res.K} vs closed form {K}"
+    assert res.poles[0].real == pytest.approx(a - b * K, rel=1e-10), \
+        f"pole {res.poles} vs a - b K = {a - b * K}"
+
+
+def test_lqr_cross_term_gain_is_optimal_by_lyapunov():
+    """With N != 0 and R != I, the cost of a gain K from x0 is x0' X x0 where X solves
+    the Lyapunov equation of the closed loop (no Riccati involved).  For the LQR gain
+    X equals the Riccati P, and any perturbation of K costs more."""
+    from scipy.linalg import solve_continuous_are, solve_continuous_lyapunov
+    Az, Bz, _, _ = lqr.linear_replacement_numeric([2, 2])
+    Q, R = lqr.weights([0.3, 2.0, 0.05, 0.7], [5.0, 50.0])
+    N = np.array([[0.01, 0.0], [0.0, 0.003], [0.0, 0.002], [0.004, 0.0]])
+    res = lqr.lqr(Az, Bz, Q, R, N)
+    P = solve_continuous_are(Az, Bz, Q, R, s=N)
+    np.testing.assert_allclose(res.P, P, rtol=1e-10, err_msg="Riccati P vs scipy")
+    np.testing.assert_allclose(res.K, np.linalg.inv(R) @ (Bz.T @ P + N.T), rtol=1e-10,
+                               err_msg="K vs R^-1 (B'P + N') from scipy's P")
+
+    def cost_matrix(K):
+        Acl = Az - Bz @ K
+        W = Q - N @ K - K.T @ N.T + K.T @ R @ K       # z'Qz + v'Rv + 2 z'Nv with v = -Kz
+        return solve_continuous_lyapunov(Acl.T, -W)
+    X = cost_matrix(res.K)
+    np.testing.assert_allclose(X, res.P, rtol=1e-8, atol=1e-10,
+                               err_msg="cost of the LQR gain (Lyapunov) vs Riccati P")
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        dK = rng.normal(size=res.K.shape) * 1e-3 * (np.abs(res.K) + 1e-3)
+        assert np.all(np.linalg.eigvals(Az - Bz @ (res.K + dK)).real < 0)
+        extra = np.trace(cost_matrix(res.K + dK) - X)
+        assert extra > 0, f"a perturbed gain costs less ({extra:.3g}): K is not optimal"
+
+
+def test_double_integrator_cross_term_on_velocity_closed_form():
+    """y'' = v with cost q1 y^2 + q2 y'^2 + r v^2 + 2 n y' v.  Since 2 n y' v =
+    n d(y'^2)/dt, the cross term only adds the constant -n y'(0)^2 to the cost: the
+    optimal gain is the plain closed form [sqrt(q1/r), sqrt(q2/r + 2 sqrt(q1/r))] and
+    P is the plain one minus n on its (2, 2) entry."""
+    q1, q2, r, n = 4.0, 1.5, 0.04, 0.05
+    A = np.array([[0.0, 1.0], [0.0, 0.0]])
+    B = np.array([[0.0], [1.0]])
+    k1 = np.sqrt(q1 / r)
+    expected_K = np.array([k1, np.sqrt(q2 / r + 2 * k1)])
+    p12 = np.sqrt(q1 * r)
+    p22 = r * expected_K[1]
+    expected_P = np.array([[p12 * expected_K[1], p12], [p12, p22]]) - np.diag([0.0, n])
+    res = lqr.lqr(A, B, np.diag([q1, q2]), [[r]], [[0.0], [n]])
+    np.testing.assert_allclose(res.K.ravel(), expected_K, rtol=1e-9,
+                               err_msg="double-integrator gain with cross term vs closed form")
+    np.testing.assert_allclose(res.P, expected_P, rtol=1e-9,
+                               err_msg="double-integrator Riccati P with cross term vs closed form")
+
+
 @pytest.mark.parametrize("bad", [[0.1, 0, 0.1, 1], [0.1, -1, 0.1, 1], [np.nan, 1, 0.1, 1]])
 def test_weights_reject_bad_bounds(bad):
     with pytest.raises(ValueError, match="z_max"):

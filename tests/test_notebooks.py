@@ -22,3 +22,21 @@ def test_start_here_links_exist():
     text = (NB / "00_start_here.ipynb").read_text()
     for target in re.findall(r"\]\(([^)#]+\.ipynb)", text):
         assert (NB / target).exists(), f"00_start_here links a missing {target}"
+
+
+def test_nbmake_timeout_comes_from_conftest(request):
+    """With nbmake loaded the notebooks get the 120 s cell timeout of the root
+    conftest.py (pyproject no longer passes --nbmake-timeout, so pytest also runs
+    without the plugin)."""
+    config = request.config
+    if not config.pluginmanager.hasplugin("nbmake"):
+        assert not hasattr(config.option, "nbmake_timeout")
+        return
+    explicit = any(a.startswith("--nbmake-timeout") for a in config.invocation_params.args)
+    if not explicit:
+        assert config.option.nbmake_timeout == 120, \
+            f"nbmake cell timeout {config.option.nbmake_timeout} s, expected 120 s"
+    import tomllib
+    from pathlib import Path
+    pyproject = tomllib.loads((Path(__file__).resolve().parent.parent / "pyproject.toml").read_text())
+    assert "nbmake" not in pyproject["tool"]["pytest"]["ini_options"].get("addopts", "")

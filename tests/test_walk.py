@@ -139,6 +139,48 @@ def test_impact_invariants_at_simulated_impacts(rabbit):
         assert res.friction_ratio < 1.0         # a friction coefficient of 1 suffices
 
 
+@pytest.mark.parametrize("name", ["walk3", "rabbit5"])
+def test_kernel_check_fall_checks_every_point(name):
+    """check_fall on hand-made point sets: a standing pose is no fall; any single point
+    other than the stance foot pushed under the ground is reported by its index -- in
+    particular the last point (the torso's end); the hip too low is the hip; the swing
+    foot under the ground counts only ahead of the dead zone."""
+    w = gait.build(name)
+    kern, sw, hip = w.kern, w.model.swing_foot_index, w.model.hip
+    fall_height, tol, x_dead = w.fall_height, w.ground_tol, w.x_dead
+    n_points = w.model.dof + 1
+    standing = np.column_stack([np.linspace(-0.2, 0.3, n_points), np.full(n_points, 1.0)])
+    standing[0] = [0.0, 0.0]                              # the stance foot on the ground
+    standing[sw] = [0.2, 0.05]                            # the swing foot in the air
+
+    def fall(P):
+        return int(kern.check_fall(np.ascontiguousarray(P), sw, hip, fall_height, tol, x_dead))
+    assert fall(standing) == -1, "a standing pose reported as a fall"
+    for i in range(1, n_points):
+        if i == sw:
+            continue
+        P = standing.copy()
+        P[i, 1] = -2 * tol
+        assert fall(P) == i, f"only point {i} ({w.model.point_names[i]}) under the ground: " \
+                             f"check_fall gave {fall(P)}"
+    torso_end = standing.copy()
+    torso_end[-1, 1] = -0.05
+    assert fall(torso_end) == n_points - 1, \
+        f"the torso's end under the ground is not a fall (check_fall gave {fall(torso_end)})"
+    P = standing.copy()
+    P[hip, 1] = 0.9 * fall_height
+    assert fall(P) == hip, f"hip at {P[hip, 1]:.3f} < fall height {fall_height:.3f}: got {fall(P)}"
+    P = standing.copy()
+    P[sw] = [x_dead + 0.01, -2 * tol]
+    assert fall(P) == sw, f"swing foot through the ground ahead of the dead zone: got {fall(P)}"
+    P[sw] = [x_dead - 0.01, -2 * tol]
+    assert fall(P) == -1, f"swing foot under the ground inside the dead zone: got {fall(P)}"
+    j = next(i for i in range(1, n_points) if i not in (sw, hip))
+    P = standing.copy()
+    P[j, 1] = -0.5 * tol                                  # within the ground tolerance
+    assert fall(P) == -1, f"point {j} within tol of the ground: got {fall(P)}"
+
+
 def test_results_continuous_across_steps(walk3):
     r = walk3.walk(5, walk3.gait["q0"], walk3.gait["dq0"])
     P = r.points
