@@ -67,8 +67,18 @@ def test_compass_gait_basin_in_parallel():
     B = poincare.basin(compass.compass_gait, x_star, (d1, d2), ([0.0, 0.05], [0.0, 3.0]),
                        steps=15, tol=1e-3, processes=2)
     assert B.shape == (2, 2)
-    assert B[0, 0] and B[1, 0]            # the fixed point and a small push come back
-    assert not B[1, 1] or not B[0, 1]     # a large push on the stance leg does not
+    # the truth, cell by cell, by iterating the return map in this process
+    sys_ = compass.compass_gait()
+    truth = np.zeros((2, 2), bool)
+    for i, u in enumerate([0.0, 0.05]):
+        for j, v in enumerate([0.0, 3.0]):
+            xs = poincare.iterate(sys_, x_star + u * d1 + v * d2, 15)
+            truth[i, j] = len(xs) == 16 and np.abs(xs[-1] - x_star).max() < 1e-3
+    np.testing.assert_array_equal(B, truth, err_msg="basin cells vs poincare.iterate")
+    assert B[0, 0] and B[1, 0], f"the fixed point and a small push must come back: {B}"
+    # a large push on the stance leg's velocity does not, with or without the small one
+    assert not B[0, 1], f"cell (0, 1) (push 3 rad/s) came back: {B}"
+    assert not B[1, 1], f"cell (1, 1) (pushes 0.05 and 3 rad/s) came back: {B}"
 
 
 # ---------------------------------------------------------------------------
@@ -115,6 +125,17 @@ def test_preset_gaits_walk_100_steps_stably(name, steps):
     assert fp.spectral_radius < 0.9
     assert fp.period == pytest.approx(r.period, rel=1e-3)
     assert fp.speed > 0.3
+    # after 100 steps the walk is on the limit cycle measured independently (DOP853,
+    # pure-Python controller: see test_limit_cycle.py)
+    from test_limit_cycle import REFERENCE
+    ref = REFERENCE[name]
+    assert abs(r.period - ref["period"]) < 1e-6, \
+        f"{name}: period after {steps} steps {r.period:.9f} s vs reference {ref['period']} s"
+    assert abs(r.step_lengths[-1] / r.step_times[-1] - ref["speed"]) < 1e-6, \
+        f"{name}: last step's speed {r.step_lengths[-1] / r.step_times[-1]:.9f} vs " \
+        f"reference {ref['speed']}"
+    assert abs(fp.spectral_radius - ref["spectral_radius"]) < 1e-5, \
+        f"{name}: spectral radius {fp.spectral_radius:.9f} vs reference {ref['spectral_radius']}"
 
 
 def test_impact_invariants_at_simulated_impacts(rabbit):
@@ -324,6 +345,16 @@ def test_cli_walk_json(dof, tmp_path):
     assert {"steps", "fell", "stop_reason", "period", "speed", "wall_s"} <= set(res)
     assert res["steps"] == 3 and res["fell"] is False and res["speed"] > 0
     assert png.stat().st_size > 10_000
+    # the same numbers as the Python API's walk of the same gait, recomputed here
+    name = "walk3" if dof == 3 else "rabbit5"
+    assert res["gait"] == name
+    r = gait.walk(name, 3, progress=False)
+    assert res["period"] == pytest.approx(r.step_times[-1], abs=1e-12), \
+        f"CLI period {res['period']} vs the API's last step time {r.step_times[-1]}"
+    speed = r.stance_x_final / r.t_final
+    assert res["speed"] == pytest.approx(speed, abs=1e-12), \
+        f"CLI speed {res['speed']} vs distance / time of the API walk {speed}"
+    assert res["t_final"] == pytest.approx(r.step_times.sum(), abs=1e-12)
 
 
 def test_cli_limit_cycle_json():
@@ -334,15 +365,36 @@ def test_cli_limit_cycle_json():
     assert all(a < 1 for a in res["eigenvalues_abs"])
     assert np.allclose(np.hypot(*np.array(res["eigenvalues"]).T), res["eigenvalues_abs"])
     assert res["period"] > 0 and res["speed"] > 0
+    # the reference limit cycle of walk3 (independent DOP853 integration)
+    from test_limit_cycle import REFERENCE
+    ref = REFERENCE["walk3"]
+    assert res["gait"] == "walk3"
+    assert abs(res["period"] - ref["period"]) < 1e-6, f"CLI period {res['period']} vs {ref}"
+    assert abs(res["speed"] - ref["speed"]) < 1e-6, f"CLI speed {res['speed']} vs {ref}"
+    assert abs(max(res["eigenvalues_abs"]) - ref["spectral_radius"]) < 1e-5, \
+        f"CLI spectral radius {max(res['eigenvalues_abs'])} vs {ref}"
+    # the fixed point really is one: one step of the return map from it returns to it
+    w = gait.build("walk3")
+    x1, T = w.hybrid_system().return_map(np.array(res["fixed_point"]))
+    assert np.abs(x1 - res["fixed_point"]).max() < 1e-8, "CLI fixed point is not fixed"
+    assert T == pytest.approx(res["period"], abs=1e-9)
+    assert res["residual"] < 1e-9 and res["newton_iterations"] >= 1
 
 
-@pytest.mark.parametrize("args", [["walk", "--dof", "4"], ["walk", "--steps", "0"],
-                                  ["walk", "--method", "euler"], ["walk", "--save", "x.bmp"],
-                                  ["limit-cycle", "--dof", "2"], ["walk", "--Ts", "-1"]])
-def test_cli_walk_bad_flags(args):
+@pytest.mark.parametrize("args,names", [
+    (["walk", "--dof", "4"], ["--dof", "4"]), (["walk", "--steps", "0"], ["--steps 0"]),
+    (["walk", "--method", "euler"], ["--method", "euler"]),
+    (["walk", "--save", "x.bmp"], [".bmp"]),
+    (["limit-cycle", "--dof", "2"], ["--dof", "2"]), (["walk", "--Ts", "-1"], ["Ts", "-1"])])
+def test_cli_walk_bad_flags(args, names):
     out = cli(*args)
     assert out.returncode == 2
     assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert out.stdout == ""
+    msg = out.stderr.strip()
+    assert "error:" in msg, msg
+    for word in names:
+        assert word in msg, f"the error for {args} does not name {word!r}: {msg}"
 
 
 def test_cli_bench_json_contract():
@@ -351,3 +403,9 @@ def test_cli_bench_json_contract():
     b = json.loads(out.stdout)["benchmarks"][0]
     assert {"name", "seconds", "baseline", "baseline_seconds", "ratio"} <= set(b)
     assert b["name"] == "rhs_dof5" and b["ratio"] == pytest.approx(b["seconds"] / b["baseline_seconds"])
+    assert b["seconds"] > 0 and b["baseline_seconds"] > 0, b
+    # the baseline the README documents for this benchmark
+    assert b["baseline"] == "plain lambdify", b
+    assert len(json.loads(out.stdout)["benchmarks"]) == 1, "--only selected more than one"
+    # the compiled, cse'd right-hand side beats plain lambdify (README: ratio 0.043)
+    assert b["ratio"] < 1, f"rhs_dof5 slower than its baseline: ratio {b['ratio']}"
