@@ -118,6 +118,10 @@ def test_printed_weights_give_200_20sqrt2_in_both_blocks():                     
     block = [200, 20 * np.sqrt(2)]
     np.testing.assert_allclose(res.K, [[*block, 0, 0], [0, 0, *block]], atol=1e-9)
     assert not np.allclose(res.K, lqr.THESIS_K)
+    # exactly where and by how much: the second block, [200, 20 sqrt 2] vs [40, 4 sqrt 30]
+    expected_diff = np.array([[0, 0, 0, 0], [0, 0, 160, 20 * np.sqrt(2) - 4 * np.sqrt(30)]])
+    np.testing.assert_allclose(res.K - lqr.THESIS_K, expected_diff, atol=1e-9,
+                               err_msg="K from the printed weights minus the printed K")
 
 
 def test_z3max_half_gives_printed_second_block():
@@ -132,6 +136,18 @@ def test_poles_of_printed_K_differ_from_printed_poles():                       #
                                [-19.8997, -14.1421, -14.1421, -2.0102], atol=2e-3)
     assert not np.allclose(np.sort(c["poles_of_printed_K"].real), np.sort(lqr.THESIS_POLES),
                            atol=1.0)
+    # the exact values: each block of K is s^2 + k2 s + k1; [200, 20 sqrt 2] gives the
+    # double root -10 sqrt 2, [40, 4 sqrt 30] gives -2 sqrt 30 +- sqrt 80
+    exact = np.sort([-10 * np.sqrt(2), -10 * np.sqrt(2), -2 * np.sqrt(30) - np.sqrt(80),
+                     -2 * np.sqrt(30) + np.sqrt(80)])
+    np.testing.assert_allclose(np.sort(c["poles_of_printed_K"].real), exact, atol=1e-6,
+                               err_msg="poles of the printed K vs the closed form")
+    np.testing.assert_allclose(c["poles_of_printed_K"].imag, 0, atol=1e-6)
+    # ... and the printed ones, as printed (2.137)
+    np.testing.assert_allclose(c["poles_printed"], [-59.9666, -59.1359, -10.1461, -2.0011])
+    np.testing.assert_allclose(np.sort(c["poles_from_printed_weights"].real),
+                               [-10 * np.sqrt(2)] * 4, atol=1e-5,
+                               err_msg="poles from the printed weights vs -10 sqrt 2")
 
 
 @pytest.mark.parametrize("zmax,vmax", [(lqr.THESIS_ZMAX, lqr.THESIS_VMAX),
@@ -280,6 +296,12 @@ def test_ydd_along_a_trajectory(dof, conv, kind):
         np.testing.assert_allclose(Lf2 + A @ u, ydd_fd, atol=2e-4 * max(1, np.abs(ydd_fd).max()))
         # and it is the LQR's v: y'' = -K z
         np.testing.assert_allclose(Lf2 + A @ u, -ctrl.K @ ctrl.z(y, dy), atol=1e-8)
+        # the same from a route that uses neither Lf2 nor A: y'' of the simulated
+        # trajectory (finite differences) against the LQR law on y, y' of the samples
+        yd_fd = (ys[2] - ys[0]) / (2 * h)
+        v = -ctrl.K @ ctrl.z(ys[1], yd_fd)
+        np.testing.assert_allclose(ydd_fd, v, atol=2e-4 * max(1, np.abs(v).max()),
+                                   err_msg=f"y'' (finite differences) vs -K z at t = {t}")
 
 
 def test_linearity_check_matches_replacement():                                 # section 2.7
@@ -304,6 +326,39 @@ def test_saturation_limits_torques():
     assert np.abs(M).max() > 0.5
     assert np.abs(u).max() <= 0.5
     np.testing.assert_allclose(u, np.clip(M, -0.5, 0.5))
+
+
+def test_saturated_closed_loop_accelerations_by_hand():
+    """The closed loop's accelerations equal D^-1 (B u - h) with the model's D, h, B
+    (numpy here); unsaturated, they make y'' = H q'' + curvature equal to v = -K z;
+    saturated, y'' misses v by exactly H D^-1 B (u_sat - M)."""
+    d = design(3, "physical", "thesis", symbolic_check=False)
+    m, out = d.model, d.outputs
+    q = d.reference_pose + np.array([0.0, 0.3, 0.2])
+    dq = np.array([0.4, -0.3, 0.2])
+    x = np.r_[q, dq]
+    D, hv, B = m.D(q), m.h(q, dq), np.asarray(m.B, float)
+    y, dy, H, curv = out.evaluate(q, dq)
+    v = -d.lqr.K @ np.column_stack([y, dy]).ravel()
+    free = d.controller()
+    M = free.torques(q, dq)[0]
+    ddq_free = np.linalg.solve(D, B @ M - hv)
+    np.testing.assert_allclose(free.closed_loop()(0.0, x)[3:], ddq_free, rtol=1e-10,
+                               err_msg="unsaturated closed loop vs D^-1 (B M - h)")
+    np.testing.assert_allclose(H @ ddq_free + curv, v, rtol=1e-9, atol=1e-9,
+                               err_msg="unsaturated y'' vs v = -K z")
+    sat = d.controller(u_max=0.5)
+    Ms, us, _, _ = sat.torques(q, dq)
+    np.testing.assert_allclose(Ms, M, rtol=1e-12, err_msg="saturation changed the demand M")
+    assert np.abs(M).max() > 0.6, f"the test pose must saturate: M = {M}"
+    u_sat = np.array([min(max(mi, -0.5), 0.5) for mi in M])
+    ddq_sat = np.linalg.solve(D, B @ u_sat - hv)
+    np.testing.assert_allclose(sat.closed_loop()(0.0, x)[3:], ddq_sat, rtol=1e-10,
+                               err_msg="saturated closed loop vs D^-1 (B u_sat - h)")
+    miss = H @ np.linalg.solve(D, B @ (u_sat - M))
+    assert np.abs(miss).max() > 1e-2
+    np.testing.assert_allclose(H @ ddq_sat + curv - v, miss, rtol=1e-9, atol=1e-9,
+                               err_msg="saturated y'' - v vs H D^-1 B (u_sat - M)")
 
 
 def test_singular_decoupling_is_reported():
@@ -347,6 +402,26 @@ def test_cli_design_json(dof):
     assert np.array(res["K"]).shape == (m, 2 * m)
     assert len(res["poles"]) == 2 * m and all(p[0] < 0 for p in res["poles"])
     assert 1 <= res["decoupling_cond"] < 1e6
+    # default bounds (2.133) for every output: each block is the double-integrator
+    # closed form [sqrt(q/r), sqrt(q'/r + 2 sqrt(q/r))] = [200, 20 sqrt 2] ...
+    np.testing.assert_allclose(res["K"], np.kron(np.eye(m), [200.0, 20 * np.sqrt(2)]),
+                               atol=1e-9, err_msg="CLI K vs the closed form")
+    # ... whose poles are the double root of s^2 + 20 sqrt 2 s + 200: -10 sqrt 2
+    np.testing.assert_allclose(np.array(res["poles"])[:, 0], -10 * np.sqrt(2), atol=1e-4,
+                               err_msg="CLI poles vs -10 sqrt 2")
+    np.testing.assert_allclose(np.array(res["poles"])[:, 1], 0, atol=1e-4)
+    # the decoupling matrix at the reference pose, by numpy: H0 D^-1 B (linear outputs)
+    num = bc.numeric_model(dof)
+    q_ref = np.array(res["reference_pose"])
+    out = thesis_outputs(dof)
+    assert np.abs(out.y(q_ref)).max() < 1e-12, "the reference pose must zero the outputs"
+    cond = np.linalg.cond(out.H0 @ np.linalg.solve(num.D(q_ref), np.asarray(num.B, float)))
+    assert res["decoupling_cond"] == pytest.approx(cond, rel=1e-10), \
+        f"CLI decoupling_cond {res['decoupling_cond']} vs numpy {cond}"
+    pinned = {3: 7.0631584, 5: 44.902091}[dof]
+    assert res["decoupling_cond"] == pytest.approx(pinned, rel=1e-6), \
+        f"decoupling_cond {res['decoupling_cond']} vs pinned {pinned}"
+    assert res["riccati_residual"] < 1e-9
 
 
 def test_cli_design_reproduces_printed_K_with_z3max_half():
@@ -356,10 +431,16 @@ def test_cli_design_reproduces_printed_K_with_z3max_half():
     np.testing.assert_allclose(json.loads(out.stdout)["K"], lqr.THESIS_K, atol=1e-9)
 
 
-@pytest.mark.parametrize("args", [["--dof", "4"], ["--zmax", "0.1", "1"], ["--vmax", "0", "1"],
-                                  ["--outputs", "magic"], ["--frobnicate"]])
-def test_cli_design_bad_flags(args):
+@pytest.mark.parametrize("args,names", [
+    (["--dof", "4"], ["--dof", "4"]), (["--zmax", "0.1", "1"], ["z_max", "2 entries"]),
+    (["--vmax", "0", "1"], ["v_max", "positive"]), (["--outputs", "magic"], ["--outputs", "magic"]),
+    (["--frobnicate"], ["--frobnicate"])])
+def test_cli_design_bad_flags(args, names):
     out = run_cli("design", *args, "--json")
     assert out.returncode == 2
     assert out.stdout == ""
     assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+    msg = out.stderr.strip()
+    assert "error:" in msg
+    for word in names:
+        assert word in msg, f"the error for {args} does not name {word!r}: {msg}"
