@@ -16,6 +16,34 @@ MODELS = [(3, "thesis", "shape"), (3, "physical", "shape"), (5, "physical", "sha
           (2, "physical", "relative"), (4, "physical", "relative"), (7, "physical", "relative")]
 
 
+def mass_matrix_from_coms(sym, num, q, eps=1e-6):
+    """D(q) from its definition, without the package's mass-matrix code:
+    sum_i m_i Jc_i' Jc_i + J_i Jw_i' Jw_i, with Jc_i the Jacobian of link i's CoM
+    (central differences of num.com) and Jw_i that of its angular velocity: the
+    gradient of the link's orientation psi (physical convention) or, in the thesis's
+    convention (2.3)-(2.6), the unit vector of q_i."""
+    n = num.dof
+    Jc = np.empty((len(num.masses), 2, n))
+    for k in range(n):
+        e = np.zeros(n)
+        e[k] = eps
+        Jc[:, :, k] = (num.com(q + e) - num.com(q - e)) / (2 * eps)
+    D = np.zeros((n, n))
+    for i, lk in enumerate(sym.chain.links):
+        if sym.convention == "physical":
+            Jw = np.array([float(sp.diff(lk.psi, qi)) for qi in sym.q])
+        else:
+            Jw = np.eye(n)[lk.index - 1]
+        D += num.masses[i] * Jc[i].T @ Jc[i] + num.inertias[i] * np.outer(Jw, Jw)
+    return D
+
+
+def leg_swap(num):
+    """Point i after an impact is point swap[i] before (the legs trade labels)."""
+    sw = num.swing_foot_index
+    return list(range(sw, -1, -1)) + list(range(sw + 1, num.positions(np.zeros(num.dof)).shape[0]))
+
+
 def standing_state(rng, num):
     """A random state near an upright pose (swing leg hanging), in the model's coords."""
     n = num.dof
@@ -163,8 +191,22 @@ def test_impact_invariants(dof, conv, coords, rng):
     pos_old = num.positions(q) - pc
     pos_new = num.positions(qp)
     assert np.allclose(np.sort(pos_old.round(9), axis=0), np.sort(pos_new.round(9), axis=0))
+    # point by point: new point i is old point swap[i]
+    np.testing.assert_allclose(pos_new, pos_old[leg_swap(num)], atol=1e-12,
+                               err_msg="positions after the relabelling vs the leg swap")
     Fx, Fy = F
     assert res.friction_ratio == (abs(Fx / Fy) if Fy > 0 else np.inf)
+    # the impulse by a different algorithm: eliminate the velocity from (2.66)-(2.67),
+    # dq+ = dq- + Di^-1 J' F and J dq+ = 0, so F = -(J Di^-1 J')^-1 J dq-
+    Di, J = num.Di(q), num.J_end(q)
+    dq_minus = np.r_[dq, 0.0, 0.0]
+    F_ref = -np.linalg.solve(J @ np.linalg.solve(Di, J.T), J @ dq_minus)
+    np.testing.assert_allclose(F, F_ref, rtol=1e-9, atol=1e-12, err_msg="impulse F vs Schur complement")
+    np.testing.assert_allclose(dqI, dq_minus + np.linalg.solve(Di, J.T @ F_ref), atol=1e-10,
+                               err_msg="post-impact velocity vs Schur complement")
+    ratio = abs(F_ref[0] / F_ref[1]) if F_ref[1] > 0 else np.inf
+    assert res.friction_ratio == pytest.approx(ratio, rel=1e-9), \
+        f"friction ratio {res.friction_ratio} vs |Fx/Fy| of the independent impulse {ratio}"
 
 
 def test_impact_F_pushes_up_for_a_falling_foot():
@@ -174,6 +216,16 @@ def test_impact_F_pushes_up_for_a_falling_foot():
     res = num.impact(q, np.array([0.0, 0.0, -1.0]))
     assert res.F[1] > 0
     assert res.friction_ratio == pytest.approx(abs(res.F[0] / res.F[1]))
+    # momentum balance (2.63), solved for F by least squares from the velocity jump
+    Di, J = num.Di(q), num.J_end(q)
+    jump = Di @ (res.dq_extended - np.r_[0.0, 0.0, -1.0, 0.0, 0.0])
+    F_bal = np.linalg.lstsq(J.T, jump, rcond=None)[0]
+    np.testing.assert_allclose(J.T @ F_bal, jump, atol=1e-12)
+    assert F_bal[1] > 0, f"the ground must push up: F = {F_bal}"
+    assert res.friction_ratio == pytest.approx(abs(F_bal[0] / F_bal[1]), rel=1e-9), \
+        f"friction ratio {res.friction_ratio} vs momentum balance {abs(F_bal[0] / F_bal[1])}"
+    # an impulse that stops the landing foot of a falling robot is finite and not zero
+    assert 0 < res.friction_ratio < np.inf
 
 
 @pytest.mark.parametrize("dof,coords", [(3, "shape"), (5, "shape"), (3, "relative"),
@@ -265,6 +317,17 @@ def test_thesis_and_physical_agree_where_they_should():
     p = bc.derive(3).numeric()
     q = np.array([0.93, 0.84, 0.16]) * np.pi
     assert not np.allclose(t.D(q), p.D(q))
+    # the actual values: each D from the CoM velocities and link rotations
+    Dt = mass_matrix_from_coms(bc.derive(3, convention="thesis"), t, q)
+    Dp = mass_matrix_from_coms(bc.derive(3), p, q)
+    np.testing.assert_allclose(t.D(q), Dt, atol=1e-7, err_msg="thesis-convention D vs CoMs")
+    np.testing.assert_allclose(p.D(q), Dp, atol=1e-7, err_msg="physical D vs CoMs")
+    # thesis (2.39): D(2,2) = m1 l1^2 / 4 + J1, constant
+    P = t.params
+    assert t.D(q)[1, 1] == pytest.approx(P["m1"] * P["l1"] ** 2 / 4 + P["J1"], rel=1e-12)
+    # physical: the swing leg about the hip, m2 c2^2 + J2
+    P = p.params
+    assert p.D(q)[1, 1] == pytest.approx(P["m2"] * P["c2"] ** 2 + P["J2"], rel=1e-12)
     # both put the CoM of the stance leg at its middle
     np.testing.assert_allclose(t.com(q)[0], p.com(q)[0])
     np.testing.assert_allclose(t.com(q)[0], t.positions(q)[1] / 2)
@@ -313,7 +376,10 @@ def test_thesis_convention_rejects_unequal_legs():
 def test_state_of_wrong_length(call):
     num = bc.derive(3).numeric()
     ok = np.zeros(3)
-    with pytest.raises(ValueError, match="q|dq"):
+    expected = {"impact_q": r"^q has shape \(4,\), expected \(3,\)",
+                "impact_dq": r"^dq has shape \(2,\), expected \(3,\)",
+                "nan": r"^q contains NaN or inf"}.get(call, r"^q has shape \(5,\), expected \(3,\)")
+    with pytest.raises(ValueError, match=expected):
         if call == "impact_q":
             num.impact(np.zeros(4), ok)
         elif call == "impact_dq":
@@ -337,6 +403,19 @@ def test_with_params_does_not_rederive(rng):
     q = rng.normal(size=3)
     assert heavier.dyn is num.dyn
     assert not np.allclose(heavier.D(q), num.D(q))
+    # D is linear in m3, and the added mass moves with the torso's CoM: the change is
+    # m3 Jc' Jc with Jc the Jacobian of the torso CoM (central differences)
+    m3 = num.params["m3"]
+    eps = 1e-6
+    torso = num.link_names.index("torso")
+    Jc = np.column_stack([(num.com(q + eps * e)[torso] - num.com(q - eps * e)[torso]) / (2 * eps)
+                          for e in np.eye(3)])
+    np.testing.assert_allclose(heavier.D(q) - num.D(q), m3 * Jc.T @ Jc, atol=1e-8,
+                               err_msg="D(2 m3) - D(m3) vs m3 Jc' Jc")
+    triple = num.with_params(m3=3 * m3)
+    np.testing.assert_allclose(triple.D(q) - num.D(q), 2 * (heavier.D(q) - num.D(q)),
+                               atol=1e-12, err_msg="D is not linear in m3")
+    np.testing.assert_allclose(num.D(q), mass_matrix_from_coms(bc.derive(3), num, q), atol=1e-7)
 
 
 def test_fresh_process_loads_from_disk_without_sympy(tmp_path):
@@ -349,6 +428,10 @@ def test_fresh_process_loads_from_disk_without_sympy(tmp_path):
     assert out.returncode == 0, out.stderr
     ref = bc.numeric_model(5).D([0.1, 3.0, 3.2, -0.2, 0.1])[0, 0]
     assert float(out.stdout) == pytest.approx(ref, rel=1e-15)
+    # and the value is right: D from the CoM velocities and link rotations
+    indep = mass_matrix_from_coms(bc.derive(5), bc.numeric_model(5), np.array([0.1, 3.0, 3.2, -0.2, 0.1]))
+    assert float(out.stdout) == pytest.approx(indep[0, 0], abs=1e-7), \
+        f"D[0, 0] from disk {out.stdout} vs from the CoMs {indep[0, 0]}"
 
 
 def test_generated_modules_are_standalone(tmp_path, rng):
@@ -371,6 +454,11 @@ def test_generated_modules_are_standalone(tmp_path, rng):
                          capture_output=True, text=True, cwd=tmp_path)
     assert out.returncode == 0, out.stderr
     np.testing.assert_allclose(json.loads(out.stdout), num.h(q, dq), rtol=1e-14)
+    # against sympy's own evaluation of h = C dq + G, not generated code
+    fh = sp.lambdify([list(sym.q), list(sym.dq), list(sym.params.values())], sym.C * sym.dq + sym.G)
+    h_ref = np.array(fh(q, dq, [num.params[k] for k in sym.params]), float).ravel()
+    np.testing.assert_allclose(json.loads(out.stdout), h_ref, rtol=1e-10, atol=1e-10,
+                               err_msg="h from the standalone dynamics.py vs sympy lambdify")
     # the outputs module gives the controller's Lie derivatives
     from biped_course.codegen import load_module
     from biped_course.control import Controller
@@ -382,9 +470,34 @@ def test_generated_modules_are_standalone(tmp_path, rng):
         np.testing.assert_allclose(a, b, atol=1e-12)
     tex = (tmp_path / "model.tex").read_text()
     assert "\\cos" in tex and "D =" in tex
+    # every entry of D, printed by sympy, is in the file
+    for i in range(5):
+        for j in range(5):
+            assert sp.latex(sym.D[i, j]) in tex, f"model.tex lacks D[{i}, {j}]"
+    # the generated lie() with a hand case: the thesis's dof-5 outputs are linear, so
+    # y = H0 q - ref and y' = H0 dq
+    out5 = thesis_outputs(5)
+    y_gen, dy_gen = lie[0], lie[1]
+    np.testing.assert_allclose(y_gen, out5.y(q), atol=1e-12)
+    np.testing.assert_allclose(dy_gen, out5.H0 @ dq, atol=1e-12, err_msg="generated y' vs H0 dq")
+    A_hand = out5.H0 @ np.linalg.solve(num.D(q), np.asarray(num.B, float))
+    np.testing.assert_allclose(lie[2], A_hand, atol=1e-10, err_msg="generated L_g L_f h vs H0 D^-1 B")
 
 
 def test_latex_export_has_every_matrix():
-    tex = bc.derive(3, convention="thesis").latex()
+    sym = bc.derive(3, convention="thesis")
+    tex = sym.latex()
     assert set(tex) >= {"D", "C", "G", "B", "Di", "Ci", "Gi", "Bi", "Q", "Pi"}
     assert "J_{1}" in tex["D"]
+    # hand-written matrices of the thesis: B (2.49), Q (2.73), Pi (2.74)
+    assert tex["B"] == sp.latex(sp.Matrix([[0, 0], [1, 0], [0, 1]]))
+    assert tex["Q"] == sp.latex(sp.Matrix([[0, 1, 0], [1, 0, 0], [0, 0, 1]]))
+    assert tex["Pi"] == sp.latex(sp.zeros(3, 1))
+    # (2.39): D(2,2) = m1 l1^2 / 4 + J1, printed by sympy, is in the LaTeX of D
+    P = sym.params
+    d22 = sp.latex(P["J1"] + P["l1"] ** 2 * P["m1"] / 4)
+    assert d22 in tex["D"], f"{d22} not in {tex['D']}"
+    # and the document has one display per matrix
+    doc = sym.latex_document()
+    for k, v in tex.items():
+        assert f"\\[ {k} = {v} \\]" in doc, k

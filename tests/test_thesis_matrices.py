@@ -120,6 +120,25 @@ def test_Di_unprinted_is_zero_and_symmetric(m):
     assert m.Di == m.Di.T
 
 
+def test_Di_is_the_hessian_of_the_extended_kinetic_energy(m):
+    """Every entry of Di against the Hessian (in the extended velocities) of the kinetic
+    energy written from the CoMs shifted by the stance foot's position [x, y]: the
+    CoM velocities by the chain rule in q_I, the thesis's rotation terms J_i dq_i^2 / 2
+    (2.3)-(2.6)."""
+    x, y = m.qI[-2], m.qI[-1]
+    Ek = 0
+    for lk, pg, (l, mass, J, c) in zip(m.chain.links, m.pg, m.link_symbols):
+        v = (pg + sp.Matrix([x, y])).jacobian(m.qI) * m.dqI
+        Ek += mass * (v.T * v)[0, 0] / 2 + J * m.dq[lk.index - 1] ** 2 / 2
+    H = sp.hessian(Ek, list(m.dqI))
+    for i in range(5):
+        for j in range(5):
+            assert same(m.Di[i, j], H[i, j]), ((i, j), m.Di[i, j], H[i, j])
+    # the translation block is the total mass
+    total = sum(s[1] for s in m.link_symbols)
+    assert same(m.Di[3, 3], total) and same(m.Di[4, 4], total)
+
+
 @pytest.mark.parametrize("ij", list(range(4)))
 def test_Ci_printed(m, ij):                                                               # (2.90)-(2.93)
     key, val = list(printed_C(m).items())[ij]

@@ -36,11 +36,19 @@ def test_dashboard_walk_and_views(tmp_path):
         ax = d.figures["gait"].axes[0]
         return next(ln for ln in ax.lines if ln.get_label() == "centre of gravity").get_xdata()
     x_before = cog_line().copy()
+    before = d.result
+    np.testing.assert_allclose(x_before, before.cog[:, 0], err_msg="plotted CoG vs the walk's")
     # a slider walks again (on release) and changes the plotted walk
     d.torso.value = 0.25
     assert d.result.n_steps == 4
+    assert d.result is not before, "moving the slider did not walk again"
     x_after = cog_line()
     assert len(x_after) != len(x_before) or not np.allclose(x_after, x_before)
+    np.testing.assert_allclose(x_after, d.result.cog[:, 0], err_msg="plotted CoG after the slider")
+    # the torso (last shape coordinate) is held at the slider's lean in each walk
+    lean_before, lean_after = np.median(before.q[:, -1]), np.median(d.result.q[:, -1])
+    assert abs(lean_before - 0.2) < 0.02, f"torso lean {lean_before:.4f} with the slider at 0.2"
+    assert abs(lean_after - 0.25) < 0.02, f"torso lean {lean_after:.4f} with the slider at 0.25"
     for b in (d.figs_button, d.orb_button, d.cog_button):
         b.click()
     assert {"signals", "orbits", "cog"} <= set(d.figures)
@@ -97,6 +105,9 @@ def test_coordinates_panel_converts():
     lx = sorted(np.round(np.concatenate([l.get_xdata() for l in left.lines]), 9))
     rx = sorted(np.round(np.concatenate([l.get_xdata() for l in right.lines]), 9))
     assert np.allclose(lx, rx)
+    # point by point: the shape and DH models put every named point at the same place
+    Ps, Pr = p.shape_model.positions(p.q_shape), p.rel_model.positions(p.q_rel)
+    np.testing.assert_allclose(Ps, Pr, atol=1e-12, err_msg="points in shape vs DH coordinates")
 
 
 def test_lqr_panel_updates_gain_and_poles():
