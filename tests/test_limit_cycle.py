@@ -17,6 +17,8 @@ RK4 at 1 ms and DOP853 agree on these to about 1e-8, so the tolerances below (1e
 1e-6 m/s, 1e-5) leave a wide margin for round-off and still catch an integrator, guard,
 dead-zone, impact or Jacobian bug.
 """
+from functools import cached_property
+
 import numpy as np
 import pytest
 
@@ -55,24 +57,36 @@ def independent_hybrid_system(w):
 
 
 class Cycle:
-    """Everything one gait's tests compare, computed once per module."""
+    """Everything one gait's tests compare, computed once per module on first use (so
+    a broken kernel fails the kernel's tests, not the independent path's)."""
 
     def __init__(self, name):
         self.name = name
         self.w = gait.build(name)
+
+    @cached_property
+    def walk(self):
         w = self.w
-        self.walk = w.walk(WARMUP_STEPS, w.gait["q0"], w.gait["dq0"], progress=False)
-        assert self.walk.n_steps == WARMUP_STEPS and not self.walk.fell, (
-            f"{name}: the RK4 kernel walk stopped after {self.walk.n_steps} of "
-            f"{WARMUP_STEPS} steps: {self.walk.stop_reason}")
-        self.kernel_fp = poincare.fixed_point(w.hybrid_system(), self.walk.x_final)
+        r = w.walk(WARMUP_STEPS, w.gait["q0"], w.gait["dq0"], progress=False)
+        assert r.n_steps == WARMUP_STEPS and not r.fell, (
+            f"{self.name}: the RK4 kernel walk stopped after {r.n_steps} of "
+            f"{WARMUP_STEPS} steps: {r.stop_reason}")
+        return r
+
+    @cached_property
+    def kernel_fp(self):
+        return poincare.fixed_point(self.w.hybrid_system(), self.walk.x_final)
+
+    @cached_property
+    def ivp_fp(self):
         # the independent path starts from a few of its own iterates of the gait's
         # initial state, not from the kernel's answer
+        w = self.w
         hs = independent_hybrid_system(w)
         x0 = np.r_[w.gait["q0"], w.gait["dq0"]]
         start = poincare.iterate(hs, x0, 5)
-        assert len(start) == 6, f"{name}: the DOP853 closed loop did not take 5 steps"
-        self.ivp_fp = poincare.fixed_point(hs, start[-1], tol=1e-9)
+        assert len(start) == 6, f"{self.name}: the DOP853 closed loop did not take 5 steps"
+        return poincare.fixed_point(hs, start[-1], tol=1e-9)
 
 
 @pytest.fixture(scope="module", params=["walk3", "rabbit5"])

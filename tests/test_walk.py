@@ -61,6 +61,41 @@ def test_compass_gait_limit_cycle_matches_reference():
     assert np.abs(fp.eigenvalues_full).min() < 1e-6
 
 
+class QuadraticMap:
+    """A stand-in for a hybrid system whose return map is known in closed form:
+    P(x) = x* + A d + c [d0^2, d0 d1, 0] with d = x - x*.  Its Jacobian at x* is A
+    exactly, and A has the structural zero eigenvalue of a walker's return map."""
+    x_star = np.array([0.3, -0.2, 0.1])
+    A = np.array([[0.5, 0.2, 0.0], [0.0, -0.3, 0.0], [0.0, 0.0, 0.0]])
+    c = 50.0
+
+    def return_map(self, x):
+        d = np.asarray(x, float) - self.x_star
+        return self.x_star + self.A @ d + self.c * np.array([d[0] ** 2, d[0] * d[1], 0.0]), 0.7
+
+    def phase(self, x, t0=0.0):
+        from types import SimpleNamespace
+        return SimpleNamespace(t_event=0.7, x_event=np.asarray(x, float))
+
+
+def test_fixed_point_jacobian_and_eigenvalues_of_a_known_map():
+    """Newton finds x*, and the Jacobian is A to round-off: the central differences are
+    exact on a quadratic map (one-sided differences would be off by c * eps)."""
+    sysm = QuadraticMap()
+    fp = poincare.fixed_point(sysm, sysm.x_star + np.array([0.002, -0.001, 0.0]))  # (d0 = 0.01 is the other fixed point)
+    np.testing.assert_allclose(fp.x, sysm.x_star, atol=1e-10, err_msg="fixed point")
+    np.testing.assert_allclose(fp.jacobian, sysm.A, atol=1e-8,
+                               err_msg="return-map Jacobian vs the exact A")
+    ev = np.sort(fp.eigenvalues.real)
+    np.testing.assert_allclose(ev, [-0.3, 0.5], atol=1e-8,
+                               err_msg=f"section eigenvalues {fp.eigenvalues} vs [-0.3, 0.5]")
+    assert fp.spectral_radius == pytest.approx(0.5, abs=1e-8), f"spectral radius {fp.spectral_radius}"
+    assert fp.period == 0.7 and fp.stable
+    # iterate: the error contracts like A (d0 -> 0.5 d0 + 0.2 d1 + 50 d0^2, ...)
+    xs = poincare.iterate(sysm, sysm.x_star + np.array([1e-3, 0.0, 0.0]), 3)
+    np.testing.assert_allclose(xs[1] - sysm.x_star, [0.5e-3 + 50e-6, 0.0, 0.0], atol=1e-15)
+
+
 def test_compass_gait_basin_in_parallel():
     x_star = poincare.fixed_point(compass.compass_gait(), compass.REFERENCE_FIXED_POINT).x
     d1, d2 = np.array([0, 0, 1.0, 0]), np.array([0, 0, 0, 1.0])
