@@ -62,14 +62,59 @@ def test_compass_gait_limit_cycle_matches_reference():
     assert np.abs(fp.eigenvalues_full).min() < 1e-6
 
 
+class QuadraticMap:
+    """A stand-in for a hybrid system whose return map is known in closed form:
+    P(x) = x* + A d + c [d0^2, d0 d1, 0] with d = x - x*.  Its Jacobian at x* is A
+    exactly, and A has the structural zero eigenvalue of a walker's return map."""
+    x_star = np.array([0.3, -0.2, 0.1])
+    A = np.array([[0.5, 0.2, 0.0], [0.0, -0.3, 0.0], [0.0, 0.0, 0.0]])
+    c = 50.0
+
+    def return_map(self, x):
+        d = np.asarray(x, float) - self.x_star
+        return self.x_star + self.A @ d + self.c * np.array([d[0] ** 2, d[0] * d[1], 0.0]), 0.7
+
+    def phase(self, x, t0=0.0):
+        from types import SimpleNamespace
+        return SimpleNamespace(t_event=0.7, x_event=np.asarray(x, float))
+
+
+def test_fixed_point_jacobian_and_eigenvalues_of_a_known_map():
+    """Newton finds x*, and the Jacobian is A to round-off: the central differences are
+    exact on a quadratic map (one-sided differences would be off by c * eps)."""
+    sysm = QuadraticMap()
+    fp = poincare.fixed_point(sysm, sysm.x_star + np.array([0.002, -0.001, 0.0]))  # (d0 = 0.01 is the other fixed point)
+    np.testing.assert_allclose(fp.x, sysm.x_star, atol=1e-10, err_msg="fixed point")
+    np.testing.assert_allclose(fp.jacobian, sysm.A, atol=1e-8,
+                               err_msg="return-map Jacobian vs the exact A")
+    ev = np.sort(fp.eigenvalues.real)
+    np.testing.assert_allclose(ev, [-0.3, 0.5], atol=1e-8,
+                               err_msg=f"section eigenvalues {fp.eigenvalues} vs [-0.3, 0.5]")
+    assert fp.spectral_radius == pytest.approx(0.5, abs=1e-8), f"spectral radius {fp.spectral_radius}"
+    assert fp.period == 0.7 and fp.stable
+    # iterate: the error contracts like A (d0 -> 0.5 d0 + 0.2 d1 + 50 d0^2, ...)
+    xs = poincare.iterate(sysm, sysm.x_star + np.array([1e-3, 0.0, 0.0]), 3)
+    np.testing.assert_allclose(xs[1] - sysm.x_star, [0.5e-3 + 50e-6, 0.0, 0.0], atol=1e-15)
+
+
 def test_compass_gait_basin_in_parallel():
     x_star = poincare.fixed_point(compass.compass_gait(), compass.REFERENCE_FIXED_POINT).x
     d1, d2 = np.array([0, 0, 1.0, 0]), np.array([0, 0, 0, 1.0])
     B = poincare.basin(compass.compass_gait, x_star, (d1, d2), ([0.0, 0.05], [0.0, 3.0]),
                        steps=15, tol=1e-3, processes=2)
     assert B.shape == (2, 2)
-    assert B[0, 0] and B[1, 0]            # the fixed point and a small push come back
-    assert not B[1, 1] or not B[0, 1]     # a large push on the stance leg does not
+    # the truth, cell by cell, by iterating the return map in this process
+    sys_ = compass.compass_gait()
+    truth = np.zeros((2, 2), bool)
+    for i, u in enumerate([0.0, 0.05]):
+        for j, v in enumerate([0.0, 3.0]):
+            xs = poincare.iterate(sys_, x_star + u * d1 + v * d2, 15)
+            truth[i, j] = len(xs) == 16 and np.abs(xs[-1] - x_star).max() < 1e-3
+    np.testing.assert_array_equal(B, truth, err_msg="basin cells vs poincare.iterate")
+    assert B[0, 0] and B[1, 0], f"the fixed point and a small push must come back: {B}"
+    # a large push on the stance leg's velocity does not, with or without the small one
+    assert not B[0, 1], f"cell (0, 1) (push 3 rad/s) came back: {B}"
+    assert not B[1, 1], f"cell (1, 1) (pushes 0.05 and 3 rad/s) came back: {B}"
 
 
 # ---------------------------------------------------------------------------
@@ -116,6 +161,17 @@ def test_preset_gaits_walk_100_steps_stably(name, steps):
     assert fp.spectral_radius < 0.9
     assert fp.period == pytest.approx(r.period, rel=1e-3)
     assert fp.speed > 0.3
+    # after 100 steps the walk is on the limit cycle measured independently (DOP853,
+    # pure-Python controller: see test_limit_cycle.py)
+    from test_limit_cycle import REFERENCE
+    ref = REFERENCE[name]
+    assert abs(r.period - ref["period"]) < 1e-6, \
+        f"{name}: period after {steps} steps {r.period:.9f} s vs reference {ref['period']} s"
+    assert abs(r.step_lengths[-1] / r.step_times[-1] - ref["speed"]) < 1e-6, \
+        f"{name}: last step's speed {r.step_lengths[-1] / r.step_times[-1]:.9f} vs " \
+        f"reference {ref['speed']}"
+    assert abs(fp.spectral_radius - ref["spectral_radius"]) < 1e-5, \
+        f"{name}: spectral radius {fp.spectral_radius:.9f} vs reference {ref['spectral_radius']}"
 
 
 def test_impact_invariants_at_simulated_impacts(rabbit):
@@ -138,6 +194,48 @@ def test_impact_invariants_at_simulated_impacts(rabbit):
         assert L1 == pytest.approx(L0, rel=1e-10)
         np.testing.assert_allclose(np.r_[res.q, res.dq], np.r_[r.q[nxt], r.dq[nxt]], atol=1e-12)
         assert res.friction_ratio < 1.0         # a friction coefficient of 1 suffices
+
+
+@pytest.mark.parametrize("name", ["walk3", "rabbit5"])
+def test_kernel_check_fall_checks_every_point(name):
+    """check_fall on hand-made point sets: a standing pose is no fall; any single point
+    other than the stance foot pushed under the ground is reported by its index -- in
+    particular the last point (the torso's end); the hip too low is the hip; the swing
+    foot under the ground counts only ahead of the dead zone."""
+    w = gait.build(name)
+    kern, sw, hip = w.kern, w.model.swing_foot_index, w.model.hip
+    fall_height, tol, x_dead = w.fall_height, w.ground_tol, w.x_dead
+    n_points = w.model.dof + 1
+    standing = np.column_stack([np.linspace(-0.2, 0.3, n_points), np.full(n_points, 1.0)])
+    standing[0] = [0.0, 0.0]                              # the stance foot on the ground
+    standing[sw] = [0.2, 0.05]                            # the swing foot in the air
+
+    def fall(P):
+        return int(kern.check_fall(np.ascontiguousarray(P), sw, hip, fall_height, tol, x_dead))
+    assert fall(standing) == -1, "a standing pose reported as a fall"
+    for i in range(1, n_points):
+        if i == sw:
+            continue
+        P = standing.copy()
+        P[i, 1] = -2 * tol
+        assert fall(P) == i, f"only point {i} ({w.model.point_names[i]}) under the ground: " \
+                             f"check_fall gave {fall(P)}"
+    torso_end = standing.copy()
+    torso_end[-1, 1] = -0.05
+    assert fall(torso_end) == n_points - 1, \
+        f"the torso's end under the ground is not a fall (check_fall gave {fall(torso_end)})"
+    P = standing.copy()
+    P[hip, 1] = 0.9 * fall_height
+    assert fall(P) == hip, f"hip at {P[hip, 1]:.3f} < fall height {fall_height:.3f}: got {fall(P)}"
+    P = standing.copy()
+    P[sw] = [x_dead + 0.01, -2 * tol]
+    assert fall(P) == sw, f"swing foot through the ground ahead of the dead zone: got {fall(P)}"
+    P[sw] = [x_dead - 0.01, -2 * tol]
+    assert fall(P) == -1, f"swing foot under the ground inside the dead zone: got {fall(P)}"
+    j = next(i for i in range(1, n_points) if i not in (sw, hip))
+    P = standing.copy()
+    P[j, 1] = -0.5 * tol                                  # within the ground tolerance
+    assert fall(P) == -1, f"point {j} within tol of the ground: got {fall(P)}"
 
 
 def test_results_continuous_across_steps(walk3):
@@ -283,6 +381,16 @@ def test_cli_walk_json(dof, tmp_path):
     assert {"steps", "fell", "stop_reason", "period", "speed", "wall_s"} <= set(res)
     assert res["steps"] == 3 and res["fell"] is False and res["speed"] > 0
     assert png.stat().st_size > 10_000
+    # the same numbers as the Python API's walk of the same gait, recomputed here
+    name = "walk3" if dof == 3 else "rabbit5"
+    assert res["gait"] == name
+    r = gait.walk(name, 3, progress=False)
+    assert res["period"] == pytest.approx(r.step_times[-1], abs=1e-12), \
+        f"CLI period {res['period']} vs the API's last step time {r.step_times[-1]}"
+    speed = r.stance_x_final / r.t_final
+    assert res["speed"] == pytest.approx(speed, abs=1e-12), \
+        f"CLI speed {res['speed']} vs distance / time of the API walk {speed}"
+    assert res["t_final"] == pytest.approx(r.step_times.sum(), abs=1e-12)
 
 
 def test_cli_limit_cycle_json():
@@ -293,15 +401,36 @@ def test_cli_limit_cycle_json():
     assert all(a < 1 for a in res["eigenvalues_abs"])
     assert np.allclose(np.hypot(*np.array(res["eigenvalues"]).T), res["eigenvalues_abs"])
     assert res["period"] > 0 and res["speed"] > 0
+    # the reference limit cycle of walk3 (independent DOP853 integration)
+    from test_limit_cycle import REFERENCE
+    ref = REFERENCE["walk3"]
+    assert res["gait"] == "walk3"
+    assert abs(res["period"] - ref["period"]) < 1e-6, f"CLI period {res['period']} vs {ref}"
+    assert abs(res["speed"] - ref["speed"]) < 1e-6, f"CLI speed {res['speed']} vs {ref}"
+    assert abs(max(res["eigenvalues_abs"]) - ref["spectral_radius"]) < 1e-5, \
+        f"CLI spectral radius {max(res['eigenvalues_abs'])} vs {ref}"
+    # the fixed point really is one: one step of the return map from it returns to it
+    w = gait.build("walk3")
+    x1, T = w.hybrid_system().return_map(np.array(res["fixed_point"]))
+    assert np.abs(x1 - res["fixed_point"]).max() < 1e-8, "CLI fixed point is not fixed"
+    assert T == pytest.approx(res["period"], abs=1e-9)
+    assert res["residual"] < 1e-9 and res["newton_iterations"] >= 1
 
 
-@pytest.mark.parametrize("args", [["walk", "--dof", "4"], ["walk", "--steps", "0"],
-                                  ["walk", "--method", "euler"], ["walk", "--save", "x.bmp"],
-                                  ["limit-cycle", "--dof", "2"], ["walk", "--Ts", "-1"]])
-def test_cli_walk_bad_flags(args):
+@pytest.mark.parametrize("args,names", [
+    (["walk", "--dof", "4"], ["--dof", "4"]), (["walk", "--steps", "0"], ["--steps 0"]),
+    (["walk", "--method", "euler"], ["--method", "euler"]),
+    (["walk", "--save", "x.bmp"], [".bmp"]),
+    (["limit-cycle", "--dof", "2"], ["--dof", "2"]), (["walk", "--Ts", "-1"], ["Ts", "-1"])])
+def test_cli_walk_bad_flags(args, names):
     out = cli(*args)
     assert out.returncode == 2
     assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+    assert out.stdout == ""
+    msg = out.stderr.strip()
+    assert "error:" in msg, msg
+    for word in names:
+        assert word in msg, f"the error for {args} does not name {word!r}: {msg}"
 
 
 def test_cli_bench_json_contract():
@@ -310,3 +439,9 @@ def test_cli_bench_json_contract():
     b = json.loads(out.stdout)["benchmarks"][0]
     assert {"name", "seconds", "baseline", "baseline_seconds", "ratio"} <= set(b)
     assert b["name"] == "rhs_dof5" and b["ratio"] == pytest.approx(b["seconds"] / b["baseline_seconds"])
+    assert b["seconds"] > 0 and b["baseline_seconds"] > 0, b
+    # the baseline the README documents for this benchmark
+    assert b["baseline"] == "plain lambdify", b
+    assert len(json.loads(out.stdout)["benchmarks"]) == 1, "--only selected more than one"
+    # the compiled, cse'd right-hand side beats plain lambdify (README: ratio 0.043)
+    assert b["ratio"] < 1, f"rhs_dof5 slower than its baseline: ratio {b['ratio']}"
