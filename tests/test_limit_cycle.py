@@ -22,8 +22,9 @@ from functools import cached_property
 import numpy as np
 import pytest
 
-from biped_course import gait, poincare
-from biped_course.hybrid import HybridSystem
+from biped_course import gait
+from biped_course.sim import poincare
+from biped_course.sim.hybrid import HybridSystem
 
 REFERENCE = {
     "walk3": {"period": 1.04364304, "speed": 0.56632154, "spectral_radius": 0.70703811},

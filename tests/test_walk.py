@@ -78,6 +78,9 @@ class QuadraticMap:
         from types import SimpleNamespace
         return SimpleNamespace(t_event=0.7, x_event=np.asarray(x, float))
 
+    def step_length(self, x_event):
+        return float("nan")
+
 
 def test_fixed_point_jacobian_and_eigenvalues_of_a_known_map():
     """Newton finds x*, and the Jacobian is A to round-off: the central differences are
