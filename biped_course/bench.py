@@ -31,8 +31,19 @@ def _entry(name, seconds, baseline, baseline_seconds, note=""):
 
 
 def bench_derive_dof5():
-    """Deriving dof 5, swing and impact, against LagrangesMethod (swing only) on the
-    same DH chain."""
+    """Time the symbolic derivation of the dof-5 model against sympy's LagrangesMethod.
+
+    Deriving dof 5, swing and impact, against LagrangesMethod (swing only) on the
+    same DH chain (relative coordinates, physical convention).  Best of two rounds
+    each.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     from .model.symbolic import SymbolicModel
     from .model.reference import lagranges_method_model
     ours = _best(lambda: SymbolicModel(5, "relative", "physical"), repeat=2)
@@ -42,8 +53,20 @@ def bench_derive_dof5():
 
 
 def bench_derive_cached_dof5():
-    """A fresh process getting the compiled dof-5 model from the disk cache (imports
-    aside), against deriving and generating it with an empty cache."""
+    """Time loading the compiled dof-5 model from the disk cache in a fresh process.
+
+    A fresh process getting the compiled dof-5 model from the disk cache (imports
+    aside), against deriving and generating it with an empty cache (a temporary
+    ``BIPED_COURSE_CACHE``).  The cache is filled first; the cached figure is the
+    best of three processes [s].
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     from .model.loader import numeric_model
     numeric_model(5)                          # the cache is filled
     code = ("import time, numpy, biped_course as bc\n"
@@ -60,8 +83,24 @@ def bench_derive_cached_dof5():
 
 
 def bench_rhs_dof5(n_states=200):
-    """Compiled D(q) and h(q, dq) against plain lambdify (numpy, no cse) of the same
-    expressions."""
+    """Time the compiled dof-5 D(q) and h(q, dq) against plain sympy lambdify.
+
+    Compiled D(q) and h(q, dq) against plain lambdify (numpy, no cse) of the same
+    expressions, both evaluated at the same random states.  The figures are seconds
+    per evaluation of D and h together.
+
+    Parameters
+    ----------
+    n_states : int, optional
+        Number of random states (q, dq) each implementation is evaluated at.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     import numpy as np
     import sympy as sp
 
@@ -96,6 +135,21 @@ BENCHMARKS = [bench_derive_dof5, bench_derive_cached_dof5, bench_rhs_dof5]
 
 
 def run(names=None):
+    """Run the benchmarks, in the order of ``BENCHMARKS``.
+
+    Parameters
+    ----------
+    names : collection of str, optional
+        Benchmarks to run, by name without the ``bench_`` prefix (for example
+        ``"rhs_dof5"``); None or empty runs all of them.
+
+    Returns
+    -------
+    dict
+        ``{"benchmarks": [entry, ...]}``, one entry dict per benchmark run (keys
+        ``name``, ``seconds``, ``baseline``, ``baseline_seconds``, ``ratio``,
+        ``note``).
+    """
     out = []
     for fn in BENCHMARKS:
         name = fn.__name__.removeprefix("bench_")
@@ -106,6 +160,22 @@ def run(names=None):
 
 
 def main(as_json=False, names=None):
+    """Run the benchmarks and print the results (``python -m biped_course bench``).
+
+    Parameters
+    ----------
+    as_json : bool, optional
+        Print the results as indented JSON; otherwise as one table line per benchmark
+        (our time [s], the baseline's time [s] and their ratio).
+    names : collection of str, optional
+        Benchmarks to run, by name without the ``bench_`` prefix; None or empty runs
+        all of them.
+
+    Returns
+    -------
+    dict
+        What :func:`run` returns: ``{"benchmarks": [entry, ...]}``.
+    """
     res = run(names)
     if as_json:
         print(json.dumps(res, indent=2))
@@ -120,9 +190,37 @@ def main(as_json=False, names=None):
 # the walking simulator
 # ---------------------------------------------------------------------------
 def naive_walk(walker, steps, q0, dq0, Ts=1e-3, tstep=2.0):
-    """The naive implementation the simulator is measured against: plain lambdify of
-    D and h (no cse), D inverted at every evaluation, a Python RK4 loop and controller.
-    Same model, outputs, gain and impact rule; returns (completed steps, final state)."""
+    """Walk with the naive implementation the simulator is measured against.
+
+    The naive implementation: plain lambdify of D and h (no cse), D inverted at every
+    evaluation, a Python RK4 loop and controller.  Same model, outputs, gain and
+    impact rule; returns (completed steps, final state).  It checks for no fall: a
+    step ends at the swing foot's downward ground crossing ahead of the dead zone, or
+    the walk stops when a step lasts ``tstep``.
+
+    Parameters
+    ----------
+    walker : Walker
+        The walker whose model, outputs, gain ``K`` and dead zone are used.
+    steps : int
+        The most steps to walk.
+    q0 : array_like, shape (n,)
+        Initial joint coordinates [rad], in shape coordinates (as the walker runs).
+    dq0 : array_like, shape (n,)
+        Initial joint velocities [rad/s].
+    Ts : float, optional
+        RK4 step [s].
+    tstep : float, optional
+        Longest time a step may take [s]; a step that reaches it ends the walk.
+
+    Returns
+    -------
+    done : int
+        Number of completed steps (impacts).
+    x : ndarray, shape (2n,)
+        The final state (q [rad], dq [rad/s]): after the last impact, or where an
+        unfinished step stopped.
+    """
     import numpy as np
     import sympy as sp
 
@@ -187,18 +285,60 @@ def _walk_pair(name, steps=10):
 
 
 def bench_walk10_dof3():
+    """Time ten steps of the dof-3 gait ``walk3`` against the naive implementation.
+
+    Our figure is ``Walker.walk`` after a warm-up walk (best of three); the baseline
+    is :func:`naive_walk` on the same walker and initial state (one round), RK4 with
+    Ts = 1 ms.  The note gives the steps each one walked.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     ours, base, note = _walk_pair("walk3")
     return _entry("walk10_dof3", ours, "naive implementation", base, note)
 
 
 def bench_walk10_dof5():
+    """Time ten steps of the dof-5 gait ``rabbit5`` against the naive implementation.
+
+    Our figure is ``Walker.walk`` after a warm-up walk (best of three); the baseline
+    is :func:`naive_walk` on the same walker and initial state (one round), RK4 with
+    Ts = 1 ms.  The note gives the steps each one walked.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     ours, base, note = _walk_pair("rabbit5")
     return _entry("walk10_dof5", ours, "naive implementation", base, note)
 
 
 def bench_rk4_dof3(steps=10):
-    """The RK4 path as walk() runs it (checks, impacts, result assembly) against the
-    same steps through the compiled kernel alone."""
+    """Time walk()'s overhead over the compiled RK4 kernel on the dof-3 gait ``walk3``.
+
+    The RK4 path as walk() runs it (checks, impacts, result assembly) against the
+    same steps through the compiled kernel alone (Ts = 1 ms, at most 2 s per step).
+    The note names the kernel backend (numba or pure Python).
+
+    Parameters
+    ----------
+    steps : int, optional
+        Number of steps walked by each of the two.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
     import numpy as np
 
     from .sim import kernel_template

@@ -87,5 +87,8 @@ class WalkerError(BipedCourseError, ValueError):
 
 
 class CacheWarning(UserWarning):
-    """A disk-cache entry failed its check (or the cache folder cannot be written) and
-    was regenerated (or moved to a temporary folder)."""
+    """A disk-cache entry was regenerated, or the cache moved to a temporary folder.
+
+    Issued once per file that failed its check (edited, truncated, garbage, a numba
+    cache that does not load), and once when the cache folder cannot be written.
+    """

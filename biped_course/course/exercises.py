@@ -54,7 +54,24 @@ def _angles_equal(a, b, tol):
 
 # -- chapter 1: coordinates ---------------------------------------------------------
 def check_shape_to_relative(q_shape, q_rel):
-    """Chapter 1: q_rel are the DH relative coordinates of the dof-5 pose q_shape."""
+    """Chapter 1: q_rel are the DH relative coordinates of the dof-5 pose q_shape.
+
+    Accepts five relative angles and compares them, modulo 2 pi, with
+    ``shape2rel(q_shape)``; the feedback names the wrong entries, with a hint for
+    the swing knee and a reminder of q_rel = R q_shape + phi (2.25).
+
+    Parameters
+    ----------
+    q_shape : array_like, shape (5,)
+        The pose in shape coordinates [rad].
+    q_rel : array_like, shape (5,)
+        The student's relative (DH) coordinates of that pose [rad].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..model.kinematics import shape2rel
     q_rel, bad = _array(q_rel, (5,), "q_rel")
     if q_rel is None:
@@ -69,7 +86,26 @@ def check_shape_to_relative(q_shape, q_rel):
 
 
 def check_hip_position(p_hip, dof=3, q=None):
-    """Chapter 1: the hip position of the thesis's dof-3 initial pose (2.22)."""
+    """Chapter 1: the hip position of the thesis's dof-3 initial pose (2.22).
+
+    Accepts an (x, y) point and compares it with the hip of the thesis model
+    (preset ``thesis3``, thesis convention); the feedback spots a flipped sign or
+    points back to (2.22).
+
+    Parameters
+    ----------
+    p_hip : array_like, shape (2,)
+        The student's hip position (x, y) [m], with the stance foot at the origin.
+    dof : int, optional
+        Not used: the reference is always the dof-3 thesis model.
+    q : array_like, shape (3,), optional
+        The pose [rad] in shape coordinates; None takes the thesis's initial pose.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..model.loader import numeric_model
     from ..model.presets import preset
     p_hip, bad = _array(p_hip, (2,), "p_hip")
@@ -88,8 +124,23 @@ def check_hip_position(p_hip, dof=3, q=None):
 
 # -- chapter 2: Lagrange --------------------------------------------------------------
 def check_D11_physical(expr):
-    """Chapter 2: D[0, 0] of the physical dof-3 model (a sympy expression in the
-    model's symbols)."""
+    """Chapter 2: D[0, 0] of the physical dof-3 model.
+
+    Accepts a sympy expression (or a string sympy can read) in the model's symbols
+    and simplifies its difference from the derived D[0, 0]; the feedback shows the
+    difference and asks which masses move when only q1 turns.
+
+    Parameters
+    ----------
+    expr : sympy.Expr or str
+        The student's D[0, 0] [kg m^2], a sympy expression in the model's symbols
+        (``m1``, ``c1``, ``J1``, ``l1``, ...).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     import sympy as sp
 
     from ..model.symbolic import derive
@@ -106,7 +157,22 @@ def check_D11_physical(expr):
 
 
 def check_property_of_C(answer):
-    """Chapter 2: which property holds -- 'C symmetric' or 'Ddot - 2C skew'?"""
+    """Chapter 2: which property holds -- 'C symmetric' or 'Ddot - 2C skew'?
+
+    Accepts a free-text answer (case and spaces are ignored) and accepts it when it
+    names the skew-symmetry of Ddot - 2C; the feedback explains why C is not
+    symmetric (errata 2).
+
+    Parameters
+    ----------
+    answer : str
+        The student's answer, 'C symmetric' or 'Ddot - 2C skew'.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     a = str(answer).lower().replace(" ", "")
     if "skew" in a and "2c" in a:
         return _report(True, "right: D' - 2C is skew-symmetric with the Christoffel C "
@@ -118,8 +184,20 @@ def check_property_of_C(answer):
 
 # -- chapter 3: impact ----------------------------------------------------------------
 def impact_case():
-    """Chapter 3's impact: the three-link biped (presets.THREE_LINK) just before its
-    swing foot lands 0.59 m ahead, falling at 0.3 m/s."""
+    """Chapter 3's impact case: a three-link biped just before its swing foot lands.
+
+    The three-link biped (presets.THREE_LINK) just before its swing foot lands
+    0.59 m ahead, falling at 0.3 m/s.
+
+    Returns
+    -------
+    model : NumericModel
+        The compiled dof-3 model with the ``threelink`` parameters.
+    q : ndarray, shape (3,)
+        The pre-impact pose [rad], in shape coordinates.
+    dq : ndarray, shape (3,)
+        The pre-impact velocities [rad/s].
+    """
     from ..model.loader import numeric_model
     from ..model.presets import preset
     m = numeric_model(3, preset("threelink")["params"])
@@ -130,7 +208,22 @@ def impact_case():
 
 
 def check_post_impact_velocity(dq_plus):
-    """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case."""
+    """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case.
+
+    Accepts three velocities and compares them with the model's impact map of
+    :func:`impact_case`; the feedback recognizes the answer before the relabelling
+    (2.72) or the relabelling alone, and recalls the linear system of (2.66).
+
+    Parameters
+    ----------
+    dq_plus : array_like, shape (3,)
+        The student's post-impact velocities [rad/s].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     m, q, dq = impact_case()
     dq_plus, bad = _array(dq_plus, (3,), "dq_plus")
     if dq_plus is None:
@@ -146,8 +239,23 @@ def check_post_impact_velocity(dq_plus):
 
 
 def check_friction(mu):
-    """Chapter 3: the smallest friction coefficient for which the impact of the
-    chapter's case does not slip (2.64)."""
+    """Chapter 3: the smallest friction coefficient at which the impact does not slip.
+
+    The smallest friction coefficient for which the impact of the chapter's case
+    does not slip (2.64).  Accepts a number and compares it with |F_x / F_y| of the
+    impact impulse to within 1e-6; the feedback says to compare the two impulse
+    components.
+
+    Parameters
+    ----------
+    mu : float
+        The student's friction coefficient (dimensionless).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     m, q, dq = impact_case()
     r = m.impact(q, dq)
     return _check_scalar(mu, "mu", r.friction_ratio, 1e-6,
@@ -157,7 +265,21 @@ def check_friction(mu):
 
 # -- chapter 4: Lie derivatives ------------------------------------------------------
 def check_relative_degree(r):
-    """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1."""
+    """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1.
+
+    Accepts a whole number and compares it with 3; the feedback says whether it is
+    too small or too large and how to find it (differentiate y until u appears).
+
+    Parameters
+    ----------
+    r : int
+        The student's relative degree.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     r, bad = _scalar(r, "r", int)
     if r is None:
         return bad
@@ -168,8 +290,26 @@ def check_relative_degree(r):
 
 
 def check_decoupling_matrix(A, q=None):
-    """Chapter 4: the thesis's decoupling matrix L_g L_f h at the linearity check's
-    initial pose (thesis model and constants, outputs (2.113))."""
+    """Chapter 4: the thesis's decoupling matrix L_g L_f h at an initial pose.
+
+    The decoupling matrix at the linearity check's initial pose (thesis model and
+    constants, outputs (2.113)).  Accepts a 2 x 2 matrix and compares it with the
+    controller's to within 1e-8; the feedback spots swapped rows or recalls
+    L_g L_f h = (dh/dq) D^-1 B.
+
+    Parameters
+    ----------
+    A : array_like, shape (2, 2)
+        The student's decoupling matrix.
+    q : array_like, shape (3,), optional
+        The pose [rad] in shape coordinates; None takes the thesis's initial pose
+        moved onto the outputs' zero set (``pose_on_outputs``).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..control.controller import Controller, pose_on_outputs
     from ..model.loader import numeric_model
     from ..control.outputs import thesis_outputs
@@ -192,7 +332,26 @@ def check_decoupling_matrix(A, q=None):
 
 # -- chapter 5: LQR -------------------------------------------------------------------
 def check_lqr_gain(K, z_max, v_max):
-    """Chapter 5: the LQR gain for the thesis's linear replacement and given bounds."""
+    """Chapter 5: the LQR gain for the thesis's linear replacement and given bounds.
+
+    Accepts a 2 x 4 gain and compares it with the LQR design for two outputs of
+    relative degree 2; the feedback recalls Bryson's weights (2.131) and the
+    double-integrator form of each block.
+
+    Parameters
+    ----------
+    K : array_like, shape (2, 4)
+        The student's gain.
+    z_max : sequence of float
+        Bounds on the four states of z (Bryson's rule (2.131)) [rad, rad/s].
+    v_max : sequence of float
+        Bounds on the two inputs v [rad/s^2].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..control.lqr import design
     K, bad = _array(K, (2, 4), "K")
     if K is None:
@@ -206,7 +365,23 @@ def check_lqr_gain(K, z_max, v_max):
 
 
 def check_poles(poles, K):
-    """Chapter 5: the closed-loop poles of Az - Bz K (2.135)-(2.136)."""
+    """Chapter 5: the closed-loop poles of Az - Bz K (2.135)-(2.136).
+
+    Accepts the poles in any order and compares them with the eigenvalues of
+    Az - Bz K to within 1e-3; the feedback says how many poles are expected.
+
+    Parameters
+    ----------
+    poles : array_like of complex
+        The student's closed-loop poles [1/s].
+    K : array_like, shape (2, 4)
+        The gain of the closed loop.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..control.lqr import linear_replacement_numeric
     Az, Bz, _, _ = linear_replacement_numeric([2, 2])
     ref = np.sort_complex(np.linalg.eigvals(Az - Bz @ np.asarray(K, float)))
@@ -221,7 +396,24 @@ def check_poles(poles, K):
 
 # -- chapter 6: simulation ------------------------------------------------------------
 def check_rk4_limit(Ts_max, lam=-100.0):
-    """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s)."""
+    """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s).
+
+    Accepts a step and compares it with the RK4 stability limit to a relative 1e-3;
+    the feedback recognizes explicit Euler's limit 2/|lam| and recalls the RK4
+    stability polynomial.
+
+    Parameters
+    ----------
+    Ts_max : float
+        The student's largest stable step [s].
+    lam : float or complex, optional
+        Eigenvalue of the mode [1/s].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..sim.walker import rk4_max_step
     ref = rk4_max_step(lam)
     Ts_max, bad = _scalar(Ts_max, "Ts_max")
@@ -235,7 +427,24 @@ def check_rk4_limit(Ts_max, lam=-100.0):
 
 
 def check_step_period(T, gait_name="walk3"):
-    """Chapter 6: the converged step period of a gait preset (within 1 ms)."""
+    """Chapter 6: the converged step period of a gait preset (within 1 ms).
+
+    Accepts a time and compares it with the period after a 30-step walk of the
+    gait; the feedback says to walk until the steps converge and read the last
+    step time.
+
+    Parameters
+    ----------
+    T : float
+        The student's step period [s].
+    gait_name : str, optional
+        The registered gait to walk.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..gait import walk
     r = walk(gait_name, 30)
     return _check_scalar(T, "T", r.period, 1e-3, f"right: {r.period:.4f} s",
@@ -245,7 +454,24 @@ def check_step_period(T, gait_name="walk3"):
 
 # -- chapter 7: Poincare ----------------------------------------------------------------
 def check_stability(eigenvalues, stable):
-    """Chapter 7: is a gait with these return-map eigenvalues stable?"""
+    """Chapter 7: is a gait with these return-map eigenvalues stable?
+
+    Accepts a yes/no verdict and compares it with whether every eigenvalue lies
+    inside the unit circle; the feedback gives the spectral radius or recalls the
+    |lambda| < 1 rule.
+
+    Parameters
+    ----------
+    eigenvalues : array_like of complex
+        Eigenvalues of the return (Poincare) map.
+    stable : bool
+        The student's verdict: True for stable.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     ev = np.asarray(eigenvalues, complex)
     truth = bool(np.all(np.abs(ev) < 1))
     if bool(stable) == truth:
@@ -254,7 +480,21 @@ def check_stability(eigenvalues, stable):
 
 
 def check_compass_period(T):
-    """Chapter 7: the step time of the passive compass gait (Goswami et al. 1998)."""
+    """Chapter 7: the step time of the passive compass gait (Goswami et al. 1998).
+
+    Accepts a time and compares it with the period of the compass gait's fixed
+    point to within 1 ms; the feedback points to ``poincare.fixed_point``.
+
+    Parameters
+    ----------
+    T : float
+        The student's step time [s].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..sim.compass import REFERENCE_FIXED_POINT, compass_gait
     from ..sim.poincare import fixed_point
     fp = fixed_point(compass_gait(), REFERENCE_FIXED_POINT)
@@ -264,7 +504,21 @@ def check_compass_period(T):
 
 # -- chapter 8: five links -------------------------------------------------------------
 def check_total_mass(M):
-    """Chapter 8: RABBIT's total mass."""
+    """Chapter 8: RABBIT's total mass.
+
+    Accepts a number and compares it with the sum of the link masses of the RABBIT
+    preset; the feedback lists the links to add.
+
+    Parameters
+    ----------
+    M : float
+        The student's total mass [kg].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..model.presets import RABBIT
     ref = sum(v for k, v in RABBIT["params"].items() if k.startswith("m"))
     return _check_scalar(M, "M", ref, 1e-9, f"right: {ref:g} kg",
@@ -272,8 +526,23 @@ def check_total_mass(M):
 
 
 def check_knee_clearance(knee_peak):
-    """Chapter 8: a peak swing-knee bend (rad) that keeps the RABBIT swing foot above
-    the ground during the whole swing (the legs passing each other included)."""
+    """Chapter 8: a peak swing-knee bend that keeps the RABBIT swing foot off the ground.
+
+    A peak swing-knee bend (rad) that keeps the RABBIT swing foot above the ground
+    during the whole swing (the legs passing each other included).  Accepts a bend,
+    scales the gait's knee profile to it and checks the foot's clearance
+    kinematically; the feedback gives the clearance or the dip in mm.
+
+    Parameters
+    ----------
+    knee_peak : float
+        The student's peak swing-knee bend [rad].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..gait import clearance, spec
     from ..model.loader import numeric_model
     k, bad = _scalar(knee_peak, "knee_peak")
@@ -289,7 +558,23 @@ def check_knee_clearance(knee_peak):
 
 # -- chapter 9: dashboard ------------------------------------------------------------------
 def check_dashboard_walk(dash, steps=10):
-    """Chapter 9: the dashboard's last walk completed ``steps`` steps without a fall."""
+    """Chapter 9: the dashboard's last walk completed ``steps`` steps without a fall.
+
+    Accepts a dashboard and looks at its last walk; the feedback asks for a walk
+    first, gives the reason the walk stopped, or reports its steps and speed.
+
+    Parameters
+    ----------
+    dash : Dashboard
+        The student's dashboard (its ``result`` is the last walk).
+    steps : int, optional
+        The fewest steps the walk must complete.
+
+    Returns
+    -------
+    bool
+        True if the last walk completed the steps without a fall, False otherwise (the verdict is also printed).
+    """
     r = getattr(dash, "result", None)
     if r is None:
         return _report(False, "press Walk first")
@@ -299,8 +584,29 @@ def check_dashboard_walk(dash, steps=10):
 
 
 def check_torque_limit(u_limit, gait_name="walk3", steps=10, tol=5.0):
-    """Chapter 9: the smallest torque limit u_max (N m, to within ``tol``) at which the
-    gait still walks ``steps`` steps: it must walk at u_limit and fall at u_limit - tol."""
+    """Chapter 9: the smallest torque limit u_max at which the gait still walks.
+
+    The smallest torque limit u_max (N m, to within ``tol``) at which the gait
+    still walks ``steps`` steps: it must walk at u_limit and fall at
+    u_limit - tol.  Accepts a limit and walks the gait at both; the feedback says
+    whether to look higher or lower.
+
+    Parameters
+    ----------
+    u_limit : float
+        The student's torque limit [N m].
+    gait_name : str, optional
+        The registered gait to walk.
+    steps : int, optional
+        Number of steps the gait must walk.
+    tol : float, optional
+        How close to the smallest limit the answer must be [N m].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
     from ..gait import build
     u, bad = _scalar(u_limit, "u_limit")
     if u is None:

@@ -20,7 +20,35 @@ def stick_figure(model, q, ax=None, origin=(0.0, 0.0), color="C0", label=None,
 
     Links are lines between the endpoints p_0..p_n (stance leg solid, swing leg
     dashed, torso thick), the red dot is the centre of gravity (3.3) as in the
-    thesis's animation.  Returns the axes."""
+    thesis's animation.  Returns the axes.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The compiled model.
+    q : array_like, shape (n,)
+        The pose [rad], in the model's coordinates.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 5 x 5 inch figure.
+    origin : tuple of float, optional
+        World position (x, y) of the stance foot [m].
+    color : str, optional
+        Matplotlib colour of the links.
+    label : str, optional
+        Legend label of the links; when given, the centre of gravity gets a legend
+        entry too.
+    show_com : bool, optional
+        Draw the centre of gravity.
+    annotate : bool, optional
+        Label the endpoints p_0..p_n.
+    ground : bool, optional
+        Draw the ground line y = 0 and widen the x limits to 0.5 m beyond the robot.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (equal aspect, x and y in [m]).
+    """
     ax = _axes(ax)
     P = model.positions(q) + np.asarray(origin, float)
     styles = {"stance": dict(ls="-", lw=3), "swing": dict(ls="--", lw=3),
@@ -75,8 +103,26 @@ def _impact_lines(ax, res):
 
 
 def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
-    """Time plots of a walk (the GUI's show figs, fig. 3.7-3.8): q [rad], dq [rad/s],
-    M and u [N m], y [rad].  Grey lines mark impacts.  Returns the figure."""
+    """Time plots of a walk (the GUI's show figs, fig. 3.7-3.8), one panel per signal.
+
+    Signals: q [rad], dq [rad/s], M and u [N m], y [rad] (and dy [rad/s]).  The "M"
+    panel also shows the saturated inputs u, dashed.  Grey lines mark impacts.
+    Returns the figure.
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    which : sequence of str, optional
+        The signals, one panel each, from "q", "dq", "M", "u", "y" and "dy".
+    axes : sequence of matplotlib.axes.Axes, optional
+        One axes per signal; None makes a new figure with shared time axes.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of the panels (time t [s]).
+    """
     units = {"q": "q [rad]", "dq": "dq [rad/s]", "M": "torque [N m]", "u": "u [N m]",
              "y": "y [rad]", "dy": "dy [rad/s]"}
     if axes is None:
@@ -101,8 +147,27 @@ def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
 
 
 def strobe(res, every=0.05, ax=None, cog=True):
-    """The gait strobe (the GUI's Gait): stick figures every ``every`` seconds, and the
-    centre-of-gravity trajectory.  Returns the axes."""
+    """The gait strobe (the GUI's Gait): stick figures of the walk at fixed intervals.
+
+    Stick figures every ``every`` seconds, and the centre-of-gravity trajectory;
+    the title gives the number of steps and the speed.  Returns the axes.
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    every : float, optional
+        Time between two stick figures [s].
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 10 x 3 inch figure.
+    cog : bool, optional
+        Draw the centre-of-gravity trajectory.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (equal aspect, x and y in [m]).
+    """
     ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(10, 3))[1]
     P = res.points
     d = np.diff(res.t)
@@ -130,7 +195,28 @@ def strobe(res, every=0.05, ax=None, cog=True):
 
 def animate(res, drop=10, interval=None, ax=None):
     """A FuncAnimation of the walk, every ``drop``-th sample (the GUI's Drop).
-    Show it with ``IPython.display.HTML(anim.to_jshtml())``."""
+
+    Show it with ``IPython.display.HTML(anim.to_jshtml())``.  Each frame draws the
+    links, the centre of gravity and its trail so far; the figure is closed so that
+    it is not shown a second time as a still image.
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    drop : int, optional
+        Animate every ``drop``-th sample.
+    interval : float, optional
+        Delay between frames [ms]; None plays the walk in real time (at least
+        10 ms per frame).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 8 x 3 inch figure.
+
+    Returns
+    -------
+    matplotlib.animation.FuncAnimation
+        The animation.
+    """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
     P = res.points
@@ -169,8 +255,25 @@ def animate(res, drop=10, interval=None, ax=None):
 
 
 def state_cut(res, i, ax=None):
-    """State-space cut (fig. 3.10, 3.12, 3.14): q_i against dq_i over the walk, with the
-    post-impact points marked.  Returns the axes."""
+    """State-space cut (fig. 3.10, 3.12, 3.14): q_i against dq_i over the walk.
+
+    The post-impact points are marked, and the line is broken at every impact (the
+    jump there is the relabelling, not a motion).  Returns the axes.
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    i : int
+        Index of the coordinate, from 0 (plotted as q_(i+1)).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (q_i [rad] against dq_i [rad/s]).
+    """
     ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4))[1]
     starts = np.r_[0, np.flatnonzero(np.diff(res.step)) + 1]
     # break the line at impacts: the jump is the relabelling, not a motion
@@ -186,8 +289,25 @@ def state_cut(res, i, ax=None):
 
 
 def poincare_map(values, ax=None, label="q"):
-    """The thesis's Poincare maps (fig. 3.11, 3.13, 3.15): (q_i)_k against (q_i)_(k+1)
-    with the diagonal; a fixed point sits on the diagonal."""
+    """The thesis's Poincare maps (fig. 3.11, 3.13, 3.15): (q_i)_k against (q_i)_(k+1).
+
+    The iterates are drawn with the diagonal; a fixed point sits on the diagonal.
+
+    Parameters
+    ----------
+    values : array_like, shape (K,)
+        One coordinate at successive crossings of the section, for example q_i [rad]
+        just after each impact.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+    label : str, optional
+        Name of the coordinate in the axis labels.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     ax = ax if ax is not None else _fig(1, 1, figsize=(4.5, 4.5))[1]
     v = np.asarray(values, float)
     ax.plot(v[:-1], v[1:], "o-", ms=4, lw=0.8, label="iterates")
@@ -202,9 +322,29 @@ def poincare_map(values, ax=None, label="q"):
 
 
 def phase_portrait(k, trajectory=None, ax=None, lim=None):
-    """Phase portrait of one closed-loop output, z' = z_dot, z_dot' = -k1 z - k2 z_dot
-    (fig. 3.16): vector field, isoclines (lines of equal slope) and a trajectory
-    (y, dy) if given."""
+    """Phase portrait of one closed-loop output (fig. 3.16).
+
+    The output obeys z' = z_dot, z_dot' = -k1 z - k2 z_dot; the plot shows the
+    vector field, isoclines (lines of equal slope) and a trajectory (y, dy) if
+    given.
+
+    Parameters
+    ----------
+    k : sequence of float
+        The feedback gains (k1, k2) on z and z_dot.
+    trajectory : tuple of array_like, optional
+        A trajectory (y [rad], dy [rad/s]) to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+    lim : tuple of float, optional
+        Half-widths (z [rad], dz/dt [rad/s]) of the plotted region; None takes 1.2
+        times the trajectory's largest values, or (1, 1) without a trajectory.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
     ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4))[1]
     k1, k2 = k
     if lim is None:
@@ -236,7 +376,30 @@ def phase_portrait(k, trajectory=None, ax=None, lim=None):
 
 
 def save_walk(res, path, drop=20):
-    """Write a walk as PNG (the strobe figure) or GIF (the animation)."""
+    """Write a walk as PNG (the strobe figure) or GIF (the animation).
+
+    The format follows the file name's suffix: ``.png`` saves :func:`strobe` at
+    100 dpi, ``.gif`` saves :func:`animate` at 20 frames per second.
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    path : str or pathlib.Path
+        The file to write, ending in ``.png`` or ``.gif``.
+    drop : int, optional
+        For a GIF: animate every ``drop``-th sample.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        If the file name ends in neither ``.png`` nor ``.gif``.
+    """
     from pathlib import Path
     path = Path(path)
     if path.suffix.lower() == ".gif":

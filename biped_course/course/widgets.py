@@ -17,8 +17,34 @@ MAX_ANIMATION_BYTES = 5 * 1024 * 1024
 
 
 def parse_vector(text, n, name="vector"):
-    """'[0.93*pi, 0.84*pi, 0.16*pi]' -> array; numbers, pi and + - * / only.
-    Raises ValueError naming the culprit."""
+    """Read a vector typed into a text box: '[0.93*pi, 0.84*pi, 0.16*pi]' -> array.
+
+    '[0.93*pi, 0.84*pi, 0.16*pi]' -> array; numbers, pi and + - * / only (``**``
+    and ``π`` are read too).  The brackets are optional; entries are separated by
+    commas, semicolons or, when there is no other separator, spaces.  Each entry's
+    syntax tree is checked before it is evaluated.  Raises ValueError naming the
+    culprit.
+
+    Parameters
+    ----------
+    text : str
+        The typed vector.
+    n : int
+        Number of entries it must have.
+    name : str, optional
+        Name of the vector in error messages (for example "q0").
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        The entries as floats.
+
+    Raises
+    ------
+    ValueError
+        If the number of entries is not ``n``, or an entry cannot be read, uses
+        anything but numbers, pi and the arithmetic operators, or is not finite.
+    """
     text = str(text).strip()
     if text.startswith("[") and text.endswith("]"):
         text = text[1:-1]
@@ -50,7 +76,23 @@ def _safe_eval(expr, name):
 
 
 def format_vector(v):
-    """An array as multiples of pi where that reads better ('0.93*pi')."""
+    """An array as multiples of pi where that reads better ('0.93*pi').
+
+    The inverse of :func:`parse_vector` for display: an entry larger than 0.5 in
+    magnitude that is a multiple of pi with at most four decimals is written as
+    ``k*pi``, any other entry with four significant digits.
+
+    Parameters
+    ----------
+    v : array_like
+        The vector, for example q0 [rad] or dq0 [rad/s].
+
+    Returns
+    -------
+    str
+        The entries in brackets, separated by commas, for example
+        '[0.93*pi, 0.84*pi, 0.1]'.
+    """
     out = []
     for x in np.asarray(v, float):
         k = x / math.pi
@@ -80,8 +122,12 @@ def _show(out, fig, dpi=90):
 # chapter panels
 # ---------------------------------------------------------------------------
 class CoordinatesPanel:
-    """Chapter 1: the same dof-5 pose in shape and DH relative coordinates, converted by
-    rel2shape / shape2rel (2.25)-(2.26) as the sliders move."""
+    """Chapter 1: the same dof-5 pose in shape and DH relative coordinates.
+
+    The two are converted by rel2shape / shape2rel (2.25)-(2.26) as the sliders
+    move: one slider per shape coordinate, the relative coordinates printed next to
+    them and both robots drawn side by side.  Show ``panel.widget``.
+    """
 
     def __init__(self):
         import ipywidgets as W
@@ -106,6 +152,13 @@ class CoordinatesPanel:
         return np.array([s.value for s in self.sliders])
 
     def update(self):
+        """Redraw the panel for the current sliders.
+
+        Converts the slider pose to relative coordinates (stored in ``q_rel``
+        [rad]), prints them and draws the pose in both coordinate systems into
+        ``figures["poses"]`` and the output widget.  The sliders call it on every
+        move.
+        """
         import matplotlib.pyplot as plt
 
         from ..model.kinematics import shape2rel
@@ -125,8 +178,12 @@ class CoordinatesPanel:
 
 
 class LQRPanel:
-    """Chapter 5: z_max and v_max sliders (2.131); the gain, the poles and the closed-loop
-    step response of the linear replacement update on release."""
+    """Chapter 5: LQR design of the thesis's linear replacement with slider bounds.
+
+    z_max and v_max sliders (2.131); the gain, the poles and the closed-loop step
+    response of the linear replacement update on release.  The sliders start at
+    the thesis's bounds.  Show ``panel.widget``.
+    """
 
     def __init__(self):
         import ipywidgets as W
@@ -144,6 +201,13 @@ class LQRPanel:
         self.update()
 
     def update(self):
+        """Redesign the LQR gain for the current sliders and redraw the panel.
+
+        Stores the design in ``result``, prints the gain K and the poles, and draws
+        the closed-loop poles [1/s] and the output response [rad] from the initial
+        offset y = 1 rad over 3 s into ``figures["lqr"]`` and the output widget.
+        The sliders call it when released.
+        """
         import matplotlib.pyplot as plt
 
         from ..control.lqr import design, linear_replacement_numeric
@@ -181,11 +245,20 @@ class LQRPanel:
 # the dashboard (the thesis's GUI, 3.4)
 # ---------------------------------------------------------------------------
 class Dashboard:
-    """Walk, Play, Stop, Drop; show figs (q, dq, M, u, y); q orb; Gait; Reset view; CoG;
+    """The dashboard that stands in for the thesis's GUI (3.4).
+
+    Walk, Play, Stop, Drop; show figs (q, dq, M, u, y); q orb; Gait; Reset view; CoG;
     q0 and dq0 (multiples of pi: shape coordinates for dof 3, relative coordinates for
     dof 5, as in the thesis); Steps, Ts, tstep, Tsim; model and gait; the solver and its
     tolerances; sliders for link parameters, gait, LQR weights and saturation; and a
-    Generate panel that writes the model modules."""
+    Generate panel that writes the model modules.  Show ``dash.widget``; a button's
+    error goes to the status line.
+
+    Parameters
+    ----------
+    gait : str, optional
+        The registered gait to start with; it also sets the dof.
+    """
 
     def __init__(self, gait="walk3"):
         import ipywidgets as W
@@ -348,7 +421,17 @@ class Dashboard:
         return np.array(conversion(self._spec.dof)[0], float)
 
     def walker(self):
-        """The Walker the current settings describe."""
+        """The Walker the current settings describe.
+
+        The gait's parameters are scaled by the torso-mass and leg-length sliders;
+        its design sliders, the LQR bounds z_max and v_max and the torque limit
+        u_max [N m] (0: no saturation) are applied.
+
+        Returns
+        -------
+        Walker
+            A new walker for these settings.
+        """
         from ..model.presets import PRESETS
         spec = self._spec
         g = dict(self._gait)
@@ -375,6 +458,29 @@ class Dashboard:
         return self._registry.build(g)
 
     def initial_state(self, walker):
+        """The initial state typed into the q0 and dq0 boxes, in shape coordinates.
+
+        Boxes in relative coordinates (dof 5, as the thesis's GUI) are converted to
+        shape coordinates, with q0 moved by whole turns onto the gait's own branch.
+
+        Parameters
+        ----------
+        walker : Walker
+            The walker to start; its dof is the number of entries expected.
+
+        Returns
+        -------
+        q0 : ndarray, shape (n,)
+            Initial joint coordinates [rad], in shape coordinates.
+        dq0 : ndarray, shape (n,)
+            Initial joint velocities [rad/s], in shape coordinates.
+
+        Raises
+        ------
+        ValueError
+            If a box cannot be read as a vector of n entries (from
+            :func:`parse_vector`).
+        """
         n = walker.model.dof
         q0 = parse_vector(self.q0.value, n, "q0")
         dq0 = parse_vector(self.dq0.value, n, "dq0")
@@ -389,7 +495,16 @@ class Dashboard:
 
     # -- actions ------------------------------------------------------------------------
     def walk(self):
-        """Walk: simulate with the current settings, then draw the robot and the CoG."""
+        """Walk: simulate with the current settings, then draw the robot and the CoG.
+
+        The walk is stored in ``result`` and summarized on the status line (steps,
+        time [s], speed [m/s], computing time [s] and why it stopped).
+
+        Returns
+        -------
+        WalkResult
+            The walk.
+        """
         w = self.walker()
         q0, dq0 = self.initial_state(w)
         Tsim = self.Tsim.value or None
@@ -433,6 +548,13 @@ class Dashboard:
         self.anim_html = ""
 
     def show_figs(self):
+        """Show figs: time plots of q, dq, M (with u) and y of the last walk.
+
+        Raises
+        ------
+        ValueError
+            If there is no walk with samples yet.
+        """
         from .plots import walk_signals
         fig = walk_signals(self._need_result(), which=("q", "dq", "M", "y"))
         self.figures["signals"] = fig
@@ -466,6 +588,13 @@ class Dashboard:
         _show(self.view, fig)
 
     def show_cog(self):
+        """CoG: the centre-of-gravity trajectory (3.3) of the last walk, x and y [m].
+
+        Raises
+        ------
+        ValueError
+            If there is no walk with samples yet.
+        """
         import matplotlib.pyplot as plt
         r = self._need_result()
         c = r.cog
@@ -478,6 +607,7 @@ class Dashboard:
         _show(self.plots, fig)
 
     def reset_view(self):
+        """Reset view: clear the robot view, the plots, the animation and ``figures``."""
         for o in (self.view, self.plots, self.anim):
             o.outputs = ()
         self.figures.clear()

@@ -196,9 +196,18 @@ _ROOTS = {}
 
 
 def cache_root():
-    """``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``; when that folder cannot
-    be written (under a file, read-only), a folder in the system's temporary directory,
-    with one :class:`~biped_course.errors.CacheWarning`."""
+    """Locate the root of the disk cache.
+
+    ``$BIPED_COURSE_CACHE``, else ``~/.cache/biped_course``.  When that folder cannot
+    be written (it lies under a file, or is read-only), a folder in the system's
+    temporary directory is used instead, with one
+    :class:`~biped_course.errors.CacheWarning`.  Resolved once per process and path.
+
+    Returns
+    -------
+    pathlib.Path
+        The cache root (created).
+    """
     wanted = os.environ.get("BIPED_COURSE_CACHE") or str(Path.home() / ".cache" / "biped_course")
     if wanted not in _ROOTS:
         root = Path(wanted)
@@ -219,7 +228,18 @@ def cache_root():
 
 
 def cache_dir(key):
-    """The folder of one cache entry: root / hash of the derivation code / key."""
+    """Locate the cache folder of one model for the current derivation code.
+
+    Parameters
+    ----------
+    key : str
+        The model's folder name, from :func:`model_key`.
+
+    Returns
+    -------
+    pathlib.Path
+        ``cache_root() / source_hash() / key`` (not created here).
+    """
     return cache_root() / source_hash() / key
 
 
@@ -255,14 +275,33 @@ _STAMP = b"# biped_course-sha256: "
 
 
 def write_verified(path, data):
-    """Write ``data`` (str or bytes) atomically behind a first line with its SHA-256."""
+    """Write a cache file atomically behind a first line with its SHA-256.
+
+    Parameters
+    ----------
+    path : path
+        The file.
+    data : str or bytes
+        The content; :func:`read_verified` gives it back.
+    """
     raw = data.encode() if isinstance(data, str) else data
     write_atomic(path, _STAMP + hashlib.sha256(raw).hexdigest().encode() + b"\n" + raw)
 
 
 def read_verified(path):
-    """The content (bytes) that :func:`write_verified` wrote, or None when the file is
-    missing or fails its check (edited, truncated, not ours)."""
+    """Read a cache file written by :func:`write_verified` and check its SHA-256.
+
+    Parameters
+    ----------
+    path : path
+        The file.
+
+    Returns
+    -------
+    bytes or None
+        The content, or None when the file is missing or fails its check (edited,
+        truncated, not written by us).
+    """
     try:
         blob = Path(path).read_bytes()
     except OSError:
@@ -280,9 +319,26 @@ def _stale(path, why):
 
 
 def load_verified_module(path, name, make_source):
-    """Import the generated module at ``path``, verified; when it is missing, fails its
-    check or fails to import, write ``make_source()`` there (one warning for a file
-    that was there but bad) and import that."""
+    """Import a verified generated module, regenerating it when it is bad.
+
+    When the file is missing, fails its check or fails to import, ``make_source()``
+    is written there (with one :class:`~biped_course.errors.CacheWarning` naming the
+    file, if it was there but bad) and imported.
+
+    Parameters
+    ----------
+    path : path
+        The module's file.
+    name : str
+        The name to import it under (``sys.modules``).
+    make_source : callable
+        ``make_source() -> str``, the module's source.
+
+    Returns
+    -------
+    module
+        The imported module.
+    """
     path = Path(path)
     problem = None
     if read_verified(path) is None:
@@ -300,10 +356,25 @@ def load_verified_module(path, name, make_source):
 
 
 def cached_modules(key, parts, make_sources):
-    """The generated modules ``parts`` of cache entry ``key``, loaded from the disk
-    cache and verified; a part that is missing or fails its check is written from
-    ``make_sources()`` (a dict part -> source, computed at most once).  Returns a dict
-    part -> module."""
+    """Load the generated modules of one cache entry, verified.
+
+    A part that is missing or fails its check is written from ``make_sources()``
+    (called at most once, and only when needed).
+
+    Parameters
+    ----------
+    key : str
+        The entry's folder name (:func:`model_key`).
+    parts : sequence of str
+        The module names, e.g. ("dynamics", "kinematics", "impact").
+    make_sources : callable
+        ``make_sources() -> dict`` part -> source.
+
+    Returns
+    -------
+    dict
+        Part -> module.
+    """
     folder = cache_dir(key)
     made = {}
 
@@ -347,8 +418,15 @@ def load_module(path, name=None):
 
 
 def cache_info():
-    """What the cache holds: its root, and per entry (hash folder / model) the files
-    and their total size.  Returns a dict."""
+    """Describe what the disk cache holds.
+
+    Returns
+    -------
+    dict
+        ``root``, the current ``code`` hash, and ``entries``: per entry (code hash and
+        model) the number of files, their total size in bytes, and whether it belongs
+        to the current code.
+    """
     root = cache_root()
     entries = []
     for code in sorted(p for p in root.iterdir() if p.is_dir()) if root.exists() else []:
@@ -361,8 +439,16 @@ def cache_info():
 
 
 def clear_cache():
-    """Empty the cache: remove every entry folder under the root (only folders named
-    by a code hash, nothing else that may live there).  Returns the count removed."""
+    """Empty the disk cache.
+
+    Removes every folder under the root that is named by a code hash (12 hex digits),
+    and nothing else that may live there.
+
+    Returns
+    -------
+    int
+        The number of code folders removed.
+    """
     import shutil
     root = cache_root()
     n = 0

@@ -56,7 +56,17 @@ class SafeKernel:
     deep inside numba.  The first call of each function goes through here: on such a
     failure the kernel's numba cache files are removed, the module is imported afresh
     (so numba compiles again), one warning names the file, and the call is retried.
-    After its first success a function is called directly."""
+    After its first success a function is called directly.
+
+    Parameters
+    ----------
+    module : module
+        The imported kernel module.
+    path : path
+        Its file (numba's cache lives in ``__pycache__`` beside it).
+    name : str
+        The name it is imported under.
+    """
 
     _OURS = (ArithmeticError, ValueError, IndexError)   # errors the kernel itself may raise
 

@@ -158,7 +158,7 @@ def check_fall(P, sw, hip, fall_height, tol, x_dead):
 
 @jit
 def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
-              sw, hip, x_dead, fall_height, tol, contact, T, X, CO):
+              sw, hip, x_dead, fall_height, tol, contact, dq_max, T, X, CO):
     """Integrate one swing phase with fixed-step RK4 from t = 0.
 
     Samples every Ts into T, X, CO (controller outputs [M, u, y, dy, cond]); stops at
@@ -166,7 +166,8 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
     zone x_sw > x_dead; located by bisection on the last step; with ``contact`` the
     thesis's rule (2.75), y_end <= 0, also fires on a foot that is already below the
     ground), a fall, t > t_max,
-    a singular decoupling matrix, or a non-finite state.
+    a singular decoupling matrix, or a state that diverged (non-finite, or a joint
+    rate above dq_max [rad/s]).
     Returns (samples, status, t_event, x_event, info)."""
     nx = x0.shape[0]
     tmp = np.empty(CO.shape[1])
@@ -186,6 +187,9 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
         ok = True
         for i in range(nx):
             if not math.isfinite(x_new[i]):
+                ok = False
+        for i in range(nx // 2, nx):
+            if abs(x_new[i]) > dq_max:                 # no joint of a walker spins this fast
                 ok = False
         if not ok:
             return k, DIVERGED, t, x, -1

@@ -19,7 +19,8 @@ class StopReason(enum.Enum):
     TIMEOUT = "timeout"                #: a step took longer than tstep (stalled)
     SINGULAR = "singular"              #: the decoupling matrix became singular (2.107)
     DIVERGED = "diverged"              #: the state became non-finite
-    STEP_TOO_LARGE = "step_too_large"  #: the RK4 step Ts is unstable for the closed loop
+    STEP_TOO_LARGE = "step_too_large"  #: the RK4 step Ts is unstable or inaccurate
+    INTERRUPTED = "interrupted"        #: stopped by the user (Ctrl-C, the dashboard's Stop)
 
 
 @dataclass(frozen=True)
@@ -36,7 +37,8 @@ class Outcome:
     t : float
         Simulated time at the stop [s] (NaN where it does not apply).
     limit : float
-        The bound that was reached: Tsim, tstep, or the fall height [m].
+        The bound that was reached: Tsim or tstep [s], the fall height [m], or the
+        speed limit [rad/s] of a state that diverged.
     point : str
         FALL: the name of the point that touched (e.g. "torso end").
     role : str
@@ -87,7 +89,10 @@ class Outcome:
             return (f"step {k} took longer than tstep = {self.limit:g} s (t = {self.t:.3f} s): "
                     "the robot stopped or stalled")
         if r is R.DIVERGED:
-            return f"step {k}: the state diverged at t = {self.t:.3f} s"
+            return (f"step {k}: the state diverged at t = {self.t:.3f} s (not finite, or a "
+                    f"joint rate above {self.limit:g} rad/s): a numerical blow-up, not a fall")
+        if r is R.INTERRUPTED:
+            return f"interrupted in step {k} (t = {self.t:.3f} s): the steps before it are kept"
         return f"step {k}: {self.error}"
 
     __str__ = sentence

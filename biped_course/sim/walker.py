@@ -11,6 +11,8 @@ The fixed-step RK4 path runs a compiled kernel (numba, :mod:`.kernel`); the
 """
 from __future__ import annotations
 
+import math
+import numbers
 import time
 from dataclasses import dataclass, field
 
@@ -61,6 +63,88 @@ def rk4_max_step(lam):
         else:
             hi = mid
     return lo
+
+
+#: largest relative one-step error of RK4 on a mode of the closed loop that a walk
+#: accepts, |R(lambda Ts) - exp(lambda Ts)| / |exp(lambda Ts)| (about 1e-4 of the motion
+#: per step, so a step's error stays well below a millimetre over a walk's hundred
+#: steps at Ts = 1 ms)
+RK4_TOLERANCE = 1e-4
+
+
+def rk4_local_error(z):
+    """Relative one-step error of RK4 on the mode y' = lambda y.
+
+    Parameters
+    ----------
+    z : complex or array_like
+        lambda h: an eigenvalue times the step.
+
+    Returns
+    -------
+    float or ndarray
+        |R(z) - exp(z)| / |exp(z)|, with R the RK4 stability function.
+    """
+    z = np.asarray(z, complex)
+    R = 1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24
+    return np.abs(R - np.exp(z)) / np.abs(np.exp(z))
+
+
+def rk4_accurate_step(lam, tol=RK4_TOLERANCE):
+    """The largest step h whose RK4 one-step error on the mode lambda is within tol.
+
+    Parameters
+    ----------
+    lam : complex
+        Eigenvalue of the linearized flow [1/s].
+    tol : float
+        The accepted relative one-step error (:data:`RK4_TOLERANCE`).
+
+    Returns
+    -------
+    float
+        h [s], by bisection.
+    """
+    lo, hi = 0.0, 10.0 / max(abs(lam), 1e-300)
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        if rk4_local_error(lam * mid) <= tol:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def _interrupted(exc):
+    """Whether a SystemError is numba's wrapping of a Ctrl-C (KeyboardInterrupt)."""
+    while exc is not None:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        exc = exc.__cause__ or exc.__context__
+    return False
+
+
+#: the most memory a walk's samples may take [bytes]; a walk that could need more is
+#: refused before it starts (use fewer steps, a larger Ts, or keep_every)
+MEMORY_BUDGET = 2 * 1024 ** 3
+
+
+def _positive(v, name, allow_inf=False):
+    """v as a positive float, or SimulationError naming ``name``."""
+    try:
+        f = float(v)
+    except (TypeError, ValueError):
+        raise SimulationError(f"{name} = {v!r}: must be a positive number") from None
+    if not (f > 0 and (allow_inf or math.isfinite(f))):
+        raise SimulationError(f"{name} = {v!r}: must be a positive, finite number")
+    return f
+
+
+def _count(v, name):
+    """v as a positive int (not a bool, not 2.5 or '3'), or SimulationError."""
+    if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
+        raise SimulationError(f"{name} = {v!r}: must be a whole number >= 1")
+    return int(v)
 
 
 @dataclass
@@ -255,6 +339,8 @@ class Walker:
         Condition number above which the decoupling matrix counts as singular.
     impact_rule : {"crossing", "contact"}, optional
         When a swing-foot contact is an impact.
+    speed_limit : float, optional
+        A joint rate above this [rad/s] is a numerical blow-up (diverged), not a walk.
     name : str, optional
         For messages.
 
@@ -267,7 +353,8 @@ class Walker:
     """
 
     def __init__(self, model, outputs, K, u_max=None, x_dead=None, fall_height=None,
-                 ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", name=""):
+                 ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", speed_limit=1e3,
+                 name=""):
         if model.coords != "shape":
             raise SimulationError("the walker runs in shape coordinates; convert with "
                              "shape2rel / rel2shape")
@@ -284,6 +371,7 @@ class Walker:
         if impact_rule not in ("crossing", "contact"):
             raise SimulationError(f"impact_rule {impact_rule!r}: use 'crossing' or 'contact'")
         self.impact_rule = impact_rule
+        self.speed_limit = _positive(speed_limit, "speed_limit")
         self.name = name
         self._kernel = None
         try:
@@ -308,6 +396,7 @@ class Walker:
         kw = dict(model=self.model, outputs=self.outputs, K=self.K, u_max=self.u_max,
                   x_dead=self.x_dead, fall_height=self.fall_height,
                   ground_tol=self.ground_tol, cond_max=self.cond_max,
+                  speed_limit=self.speed_limit,
                   impact_rule=self.impact_rule, name=self.name)
         kw.update(changes)
         return Walker(**kw)
@@ -410,8 +499,9 @@ class Walker:
         Raises
         ------
         IntegratorStepError
-            If a stable mode of the closed loop at x has |R(lam Ts)| > 1 (Re lam < 0);
-            the message gives the largest safe step.
+            If a stable mode of the closed loop at x has |R(lam Ts)| > 1 (Re lam < 0),
+            or a mode's relative one-step error exceeds :data:`RK4_TOLERANCE`; the
+            message gives the largest safe (or accurate) step.
         """
         lam = self.closed_loop_eigenvalues(x)
         bad = [v for v in lam if v.real < 0 and rk4_amplification(v * Ts) > 1 + 1e-9]
@@ -423,6 +513,14 @@ class Walker:
                 f"lambda = {worst:.4g} 1/s gives |R(lambda Ts)| = "
                 f"{rk4_amplification(worst * Ts):.3g} > 1, so RK4 would diverge; "
                 f"use Ts < {h:.3g} s")
+        err = rk4_local_error(lam * Ts)
+        if err.max() > RK4_TOLERANCE:
+            worst = lam[int(np.argmax(err))]
+            h = min(rk4_accurate_step(v) for v, e in zip(lam, err) if e > RK4_TOLERANCE)
+            raise IntegratorStepError(
+                f"the RK4 step Ts = {Ts:g} s is too large for an accurate walk: the closed "
+                f"loop's mode lambda = {worst:.4g} 1/s has a one-step error of "
+                f"{err.max():.2g} (tolerance {RK4_TOLERANCE:g}); use Ts < {h:.3g} s")
 
     # -- one step --------------------------------------------------------------
     def _controller_samples(self, X):
@@ -472,15 +570,15 @@ class Walker:
             CO = np.empty((N, 4 * m + 1))
             k, st, te, xe, pt = self.kern.rk4_phase(
                 x0, Ts, tstep, *self._args(), sw, hip, self.x_dead, self.fall_height,
-                self.ground_tol, self.impact_rule == "contact", T, X, CO)
+                self.ground_tol, self.impact_rule == "contact", self.speed_limit, T, X, CO)
             return Phase(T[:k].copy(), X[:k].copy(), STATUS[int(st)], float(te),
                          np.asarray(xe)), CO[:k].copy(), int(pt)
         try:
             ph = HybridSystem.phase(self.hybrid_system(), x0, 0.0, method=method, Ts=Ts,
                                     rtol=rtol, atol=atol, t_max=tstep)
-        except SingularDecouplingError as exc:
-            ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0), x0,
-                       {"error": exc})
+        except SingularDecouplingError as exc:     # where it happened, not where it began
+            ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0),
+                       np.r_[exc.q, exc.dq], {"error": exc})
         pt = self._fall_point(ph.x_event) if ph.status == "fall" else -1
         return ph, self._controller_samples(ph.x), pt
 
@@ -526,13 +624,13 @@ class Walker:
 
     # -- the walk ---------------------------------------------------------------
     def walk(self, steps=10, q0=None, dq0=None, Tsim=None, tstep=2.0, Ts=1e-3,
-             method="rk4", rtol=1e-8, atol=1e-10, start=None, progress=None):
+             method="rk4", rtol=1e-8, atol=1e-10, start=None, progress=None, keep_every=1):
         """Walk step by step: swing phase, impact, leg swap (thesis 3.3).
 
         Parameters
         ----------
         steps : int
-            The most steps to walk.
+            The most steps to walk (>= 1).
         q0, dq0 : array_like, optional
             Initial state (shape coordinates); or give ``start``.
         Tsim : float, optional
@@ -549,28 +647,37 @@ class Walker:
             Continue a previous walk from its final state.
         progress : bool, optional
             A progress bar (default: for 50 steps or more).
+        keep_every : int
+            Keep every k-th sample only, for long walks; the steps, impacts and the
+            final state stay exact.
 
         Returns
         -------
         WalkResult
             Samples, steps and the :class:`~biped_course.sim.outcomes.Outcome`.  What
             the robot does (a fall, a stall, a singular decoupling matrix, an RK4 step
-            too large) is reported there, never raised.
+            too large) is reported there, never raised; so is Ctrl-C (INTERRUPTED),
+            with the steps walked so far.
 
         Raises
         ------
         SimulationError
-            For settings that cannot work (Ts or tstep not positive, an unknown method).
+            For settings that cannot work (a step count, Ts, tstep, Tsim or tolerance
+            that is not a positive number, an unknown method, no initial state) or a
+            walk whose samples could exceed :data:`MEMORY_BUDGET`.
         ModelError
             For an initial state of the wrong length or with NaN in it.
         """
         t_wall = time.perf_counter()
         n = self.model.dof
-        if not (Ts > 0 and np.isfinite(Ts)):
-            raise SimulationError(f"Ts = {Ts}: the sampling period must be positive")
-        if not tstep > 0:
-            raise SimulationError(f"tstep = {tstep}: the longest step time must be positive")
+        steps = _count(steps, "steps")
+        keep_every = _count(keep_every, "keep_every")
+        Ts = _positive(Ts, "Ts (the sampling period)")
+        tstep = _positive(tstep, "tstep (the longest step time)")
+        Tsim = np.inf if Tsim is None else _positive(Tsim, "Tsim (the simulated time)")
+        rtol, atol = _positive(rtol, "rtol"), _positive(atol, "atol")
         check_method(method)
+        self._check_memory(steps, Ts, tstep, Tsim, keep_every)
         if start is not None:
             x = start.x_final.copy()
             t0, x_st, k0 = start.t_final, start.stance_x_final, len(start.steps)
@@ -579,7 +686,6 @@ class Walker:
                 raise SimulationError("give q0 and dq0, or start= a previous result")
             x = np.concatenate([as_state(q0, n, "q0"), as_state(dq0, n, "dq0")])
             t0, x_st, k0 = 0.0, 0.0, 0
-        Tsim = np.inf if Tsim is None else float(Tsim)
         bar = None
         if progress or (progress is None and steps >= 50):
             try:
@@ -589,23 +695,31 @@ class Walker:
                 bar = None
         chunks, step_list = [], []
         outcome = Outcome(StopReason.WALKED, steps)
+        kept = 0                                     # samples seen, for keep_every
         for k in range(steps):
             here = k0 + k + 1
             if t0 >= Tsim:
                 outcome = Outcome(StopReason.TSIM, here, t0, Tsim)
                 break
-            if method.lower() == "rk4":
-                try:
+            try:
+                if method.lower() == "rk4":
                     self.check_rk4_step(x, Ts)
-                except IntegratorStepError as exc:
-                    outcome = Outcome(StopReason.STEP_TOO_LARGE, here, t0, error=exc)
-                    break
-                except SingularDecouplingError as exc:
-                    outcome = Outcome(StopReason.SINGULAR, here, t0, error=exc)
-                    break
-            ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol, atol)
-            chunks.append((ph.t + t0, ph.x, CO, np.full(len(ph.t), k0 + k),
-                           np.full(len(ph.t), x_st)))
+                ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol, atol)
+            except IntegratorStepError as exc:
+                outcome = Outcome(StopReason.STEP_TOO_LARGE, here, t0, error=exc)
+                break
+            except SingularDecouplingError as exc:
+                outcome = Outcome(StopReason.SINGULAR, here, t0, error=exc)
+                break
+            except (KeyboardInterrupt, SystemError) as exc:
+                if isinstance(exc, SystemError) and not _interrupted(exc):
+                    raise
+                outcome = Outcome(StopReason.INTERRUPTED, here, t0)
+                break
+            keep = (np.arange(kept, kept + len(ph.t)) % keep_every) == 0
+            kept += len(ph.t)
+            chunks.append((ph.t[keep] + t0, ph.x[keep], CO[keep], np.full(keep.sum(), k0 + k),
+                           np.full(keep.sum(), x_st)))
             step = Step(k0 + k, t0, ph.t_event, ph.status)
             step_list.append(step)
             if ph.status == "impact":
@@ -636,12 +750,27 @@ class Walker:
                 exc = ph.info.get("error") or SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
                 outcome = Outcome(StopReason.SINGULAR, here, t_at, error=exc)
             else:
-                outcome = Outcome(StopReason.DIVERGED, here, t_at)
+                outcome = Outcome(StopReason.DIVERGED, here, t_at, self.speed_limit)
             break
         if bar is not None:
             bar.close()
         return self._assemble(chunks, step_list, outcome, x, t0, x_st, start,
                               time.perf_counter() - t_wall)
+
+    def _check_memory(self, steps, Ts, tstep, Tsim, keep_every):
+        """Refuse a walk whose samples could exceed :data:`MEMORY_BUDGET`: at most
+        tstep / Ts samples a step (and Tsim / Ts in all), each of 2n + 4m + 4 floats,
+        and one step's buffer of tstep / Ts rows while it is integrated."""
+        row = 8 * (2 * self.model.dof + 4 * self.outputs.m + 4)
+        per_step = min(tstep, Tsim) / Ts + 3
+        total = min(steps * per_step, Tsim / Ts + 3 * steps) / keep_every
+        need = row * (total + per_step)
+        if need > MEMORY_BUDGET:
+            raise SimulationError(
+                f"this walk could need {need / 1024 ** 3:.3g} GB for its samples "
+                f"(steps={steps}, tstep={tstep:g} s, Ts={Ts:g} s), over the budget of "
+                f"{MEMORY_BUDGET / 1024 ** 3:.3g} GB: walk fewer steps, take a larger Ts "
+                "or a shorter tstep or Tsim, or keep every k-th sample (keep_every=k)")
 
     def _assemble(self, chunks, step_list, outcome, x, t0, x_st, start, wall):
         n, m = self.model.dof, self.outputs.m
@@ -692,6 +821,8 @@ class WalkerSystem(HybridSystem):
             return kin.positions(x[:n], p)[sw, 0] > w.x_dead
 
         def check(t, x):
+            if not np.all(np.isfinite(x)) or np.abs(x[n:]).max() > w.speed_limit:
+                return "diverged"
             return "fall" if w._fall_point(x) >= 0 else None
 
         def step_length(x_event):
