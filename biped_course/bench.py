@@ -149,7 +149,16 @@ def run(names=None):
         ``{"benchmarks": [entry, ...]}``, one entry dict per benchmark run (keys
         ``name``, ``seconds``, ``baseline``, ``baseline_seconds``, ``ratio``,
         ``note``).
+
+    Raises
+    ------
+    ValueError
+        For a name that is not a benchmark (the message lists them).
     """
+    known = [fn.__name__.removeprefix("bench_") for fn in BENCHMARKS]
+    unknown = sorted(set(names or ()) - set(known))
+    if unknown:
+        raise ValueError(f"unknown benchmark(s) {unknown}: choose from {known}")
     out = []
     for fn in BENCHMARKS:
         name = fn.__name__.removeprefix("bench_")
@@ -159,31 +168,22 @@ def run(names=None):
     return {"benchmarks": out}
 
 
-def main(as_json=False, names=None):
-    """Run the benchmarks and print the results (``python -m biped_course bench``).
+def table(res):
+    """The results of :func:`run` as text, one line per benchmark.
 
     Parameters
     ----------
-    as_json : bool, optional
-        Print the results as indented JSON; otherwise as one table line per benchmark
-        (our time [s], the baseline's time [s] and their ratio).
-    names : collection of str, optional
-        Benchmarks to run, by name without the ``bench_`` prefix; None or empty runs
-        all of them.
+    res : dict
+        What :func:`run` returns.
 
     Returns
     -------
-    dict
-        What :func:`run` returns: ``{"benchmarks": [entry, ...]}``.
+    str
+        Per benchmark: our time [s], the baseline's time [s] and their ratio.
     """
-    res = run(names)
-    if as_json:
-        print(json.dumps(res, indent=2))
-    else:
-        for b in res["benchmarks"]:
-            print(f"{b['name']:22s} {b['seconds']:.3g} s   {b['baseline']}: "
-                  f"{b['baseline_seconds']:.3g} s   ratio {b['ratio']:.3f}")
-    return res
+    return "\n".join(f"{b['name']:22s} {b['seconds']:.3g} s   {b['baseline']}: "
+                     f"{b['baseline_seconds']:.3g} s   ratio {b['ratio']:.3f}"
+                     for b in res["benchmarks"])
 
 
 # ---------------------------------------------------------------------------

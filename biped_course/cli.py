@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -18,6 +20,7 @@ from . import gait as gaits
 from .control.outputs import OutputFamily
 from .errors import BipedCourseError, DesignError
 from .sim.hybrid import METHODS
+from .sim.outcomes import StopReason
 
 
 class _Parser(argparse.ArgumentParser):
@@ -71,6 +74,8 @@ def build_parser():
     w.add_argument("--rtol", type=float, default=1e-8)
     w.add_argument("--atol", type=float, default=1e-10)
     w.add_argument("--save", help="write a .png (strobe) or .gif (animation)")
+    w.add_argument("--keep-every", type=int, default=1, dest="keep_every",
+                   help="keep every k-th sample (long walks); steps stay exact")
     w.add_argument("--json", action="store_true")
 
     lc = sub.add_parser("limit-cycle", help="fixed point and Poincare eigenvalues")
@@ -80,10 +85,82 @@ def build_parser():
     lc.add_argument("--warmup", type=int, default=20)
     lc.add_argument("--json", action="store_true")
 
+    c = sub.add_parser("cache", help="show (--info) or empty (--clear) the model cache")
+    grp = c.add_mutually_exclusive_group()
+    grp.add_argument("--info", action="store_true", help="what the cache holds (default)")
+    grp.add_argument("--clear", action="store_true", help="remove every cache entry")
+    c.add_argument("--json", action="store_true")
+
     b = sub.add_parser("bench", help="benchmarks, as ratios to baselines timed alongside")
     b.add_argument("--json", action="store_true")
     b.add_argument("--only", nargs="*", help="names of benchmarks to run")
     return ap
+
+
+def to_json(obj):
+    """JSON text of ``obj`` that a strict parser reads: NaN and infinities become null,
+    numpy scalars and arrays plain numbers and lists.
+
+    Parameters
+    ----------
+    obj : object
+        Dicts, lists, numbers, strings, numpy values.
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
+    def clean(v):
+        if isinstance(v, dict):
+            return {str(k): clean(x) for k, x in v.items()}
+        if isinstance(v, (list, tuple)):
+            return [clean(x) for x in v]
+        if isinstance(v, np.ndarray):
+            return clean(v.tolist())
+        if isinstance(v, (bool, np.bool_)):
+            return bool(v)
+        if isinstance(v, (int, np.integer)):
+            return int(v)
+        if isinstance(v, (float, np.floating)):
+            return float(v) if np.isfinite(v) else None
+        return v
+    return json.dumps(clean(obj), allow_nan=False)
+
+
+def _emit(out, as_json):
+    print(to_json(out) if as_json else "\n".join(f"{k}: {v}" for k, v in out.items()))
+
+
+def _writable_file(path, suffixes=None):
+    """Check before any work that ``path`` can be written (its folder exists and is a
+    writable folder, the name is not a folder, its suffix is one of ``suffixes``)."""
+    p = Path(path)
+    if suffixes and p.suffix.lower() not in suffixes:
+        raise SystemExit2(f"{path}: the file must end in {' or '.join(suffixes)}")
+    folder = p.parent if str(p.parent) else Path(".")
+    if p.is_dir():
+        raise OSError(21, "is a folder", str(p))
+    if not folder.is_dir():
+        raise OSError(2, "no such folder", str(folder))
+    if not os.access(folder, os.W_OK):
+        raise OSError(13, "permission denied", str(folder))
+
+
+def _writable_folder(path):
+    """Check before any work that ``path`` is, or can be made, a writable folder."""
+    p = Path(path)
+    probe = p
+    while not probe.exists():
+        probe = probe.parent
+    if not probe.is_dir():
+        raise OSError(20, "not a folder", str(probe))
+    if not os.access(probe, os.W_OK):
+        raise OSError(13, "permission denied", str(probe))
+
+
+class SystemExit2(Exception):
+    """A bad flag value found after parsing: one line, exit status 2."""
 
 
 def main(argv=None):
@@ -97,76 +174,93 @@ def main(argv=None):
     Returns
     -------
     int
-        The exit status: 0 on success, 2 when the input or the robot is at fault
-        (the error is reported, not raised).
-
-    Raises
-    ------
-    ValueError
-        Raised inside for a bad ``--steps`` or a gait that does not walk its warm-up
-        steps; caught and reported with exit status 2.
+        The exit status: 0 on success; 1 when the operating system refused (a path
+        that cannot be written, a full disk), with one line naming the path and the
+        cause; 2 when the input or the robot is at fault; 130 when interrupted
+        (Ctrl-C), after printing what was done so far.
     """
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
-        if args.command == "generate":
-            from .model.symbolic import derive
-            sym = derive(args.dof, convention=args.convention, coords=args.coords)
-            outputs = None
-            if args.outputs != "none" and args.coords == "shape":
-                try:
-                    outputs = OutputFamily.family(args.outputs).default(args.dof)
-                except DesignError:          # the family has no outputs for this dof
-                    outputs = None
-            files = [str(f) for f in sym.generate(args.out, cse=not args.no_cse,
-                                                  outputs=outputs)]
-            print(json.dumps({"files": files}) if args.json else "\n".join(files))
-        elif args.command == "design":
-            from .control.design import design
-            res = design(args.dof, args.convention, args.outputs, args.zmax, args.vmax)
-            out = res.to_json()
-            if args.json:
-                print(json.dumps(out))
-            else:
-                for k, v in out.items():
-                    print(f"{k}: {v}")
-        elif args.command == "walk":
-            from .gait import build
-            from .course.plots import save_walk
-            if args.steps < 1:
-                raise ValueError(f"--steps {args.steps}: walk at least one step")
-            wk = build(args.gait or gaits.default_walker(args.dof, args.convention))
-            res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
-                          Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
-                          progress=False)
-            out = res.summary()
-            out["gait"] = wk.name
-            if args.save:
-                import matplotlib
-                matplotlib.use("Agg")
-                out["saved"] = str(save_walk(res, args.save))
-            print(json.dumps(out) if args.json else
-                  "\n".join(f"{k}: {v}" for k, v in out.items()))
-        elif args.command == "limit-cycle":
-            from .gait import build
-            from .sim.poincare import fixed_point
-            wk = build(args.gait or gaits.default_walker(args.dof, "physical"))
-            res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
-            if res.n_steps < args.warmup:
-                raise ValueError(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")
-            fp = fixed_point(wk.hybrid_system(), res.x_final)
-            out = {"gait": wk.name, "fixed_point": fp.x.tolist(),
-                   "eigenvalues": [[float(e.real), float(e.imag)] for e in fp.eigenvalues],
-                   "eigenvalues_abs": np.abs(fp.eigenvalues).tolist(),
-                   "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
-                   "newton_iterations": fp.iterations, "residual": fp.residual}
-            print(json.dumps(out) if args.json else
-                  "\n".join(f"{k}: {v}" for k, v in out.items()))
-        elif args.command == "bench":
-            from . import bench
-            bench.main(as_json=args.json, names=args.only)
-    except (BipedCourseError, ValueError, RuntimeError) as exc:
+        return _run(args)
+    except (SystemExit2, BipedCourseError, ValueError, RuntimeError) as exc:
         print(f"{ap.prog}: error: {exc}", file=sys.stderr)
         return 2
-    return 0
+    except OSError as exc:
+        where = exc.filename or ""
+        print(f"{ap.prog}: error: {where}{': ' if where else ''}{exc.strerror or exc}",
+              file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{ap.prog}: interrupted", file=sys.stderr)
+        return 130
 
+
+def _run(args):
+    if args.command == "generate":
+        from .model.symbolic import derive
+        _writable_folder(args.out)
+        sym = derive(args.dof, convention=args.convention, coords=args.coords)
+        outputs = None
+        if args.outputs != "none" and args.coords == "shape":
+            try:
+                outputs = OutputFamily.family(args.outputs).default(args.dof)
+            except DesignError:          # the family has no outputs for this dof
+                outputs = None
+        files = [str(f) for f in sym.generate(args.out, cse=not args.no_cse,
+                                              outputs=outputs)]
+        print(to_json({"files": files}) if args.json else "\n".join(files))
+    elif args.command == "design":
+        from .control.design import design
+        res = design(args.dof, args.convention, args.outputs, args.zmax, args.vmax)
+        _emit(res.to_json(), args.json)
+    elif args.command == "walk":
+        from .course.plots import save_walk
+        if args.save:
+            _writable_file(args.save, (".png", ".gif"))
+        wk = gaits.build(args.gait or gaits.default_walker(args.dof, args.convention))
+        res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
+                      Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
+                      progress=False, keep_every=args.keep_every)
+        out = res.summary()
+        out["gait"] = wk.name
+        if args.save and len(res.t):
+            import matplotlib
+            matplotlib.use("Agg")
+            out["saved"] = str(save_walk(res, args.save))
+        _emit(out, args.json)
+        if res.outcome.reason is StopReason.INTERRUPTED:
+            return 130
+    elif args.command == "limit-cycle":
+        from .sim.poincare import fixed_point
+        wk = gaits.build(args.gait or gaits.default_walker(args.dof, "physical"))
+        res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
+        if res.n_steps < args.warmup:
+            raise SystemExit2(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")
+        fp = fixed_point(wk.hybrid_system(), res.x_final)
+        out = {"gait": wk.name, "fixed_point": fp.x.tolist(),
+               "eigenvalues": [[float(e.real), float(e.imag)] for e in fp.eigenvalues],
+               "eigenvalues_abs": np.abs(fp.eigenvalues).tolist(),
+               "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
+               "newton_iterations": fp.iterations, "residual": fp.residual}
+        _emit(out, args.json)
+    elif args.command == "cache":
+        from .model import codegen
+        if args.clear:
+            out = {"root": str(codegen.cache_root()), "removed": codegen.clear_cache()}
+        else:
+            out = codegen.cache_info()
+        if args.json:
+            print(to_json(out))
+        elif args.clear:
+            print(f"removed {out['removed']} cache folder(s) under {out['root']}")
+        else:
+            print(f"cache: {out['root']} (current code {out['code']})")
+            for e in out["entries"]:
+                print(f"  {e['code']}/{e['model']}: {e['files']} files, "
+                      f"{e['bytes'] / 1024:.0f} kB{'' if e['current'] else ' (old code)'}")
+    elif args.command == "bench":
+        from . import bench
+        res = bench.run(args.only)
+        print(to_json(res) if args.json else bench.table(res))
+    return 0

@@ -81,6 +81,9 @@ class QuadraticMap:
     def step_length(self, x_event):
         return float("nan")
 
+    def check_state(self, x, name="x"):
+        return np.asarray(x, float)
+
 
 def test_fixed_point_jacobian_and_eigenvalues_of_a_known_map():
     """Newton finds x*, and the Jacobian is A to round-off: the central differences are

@@ -6,6 +6,9 @@ import numbers
 from ..errors import ModelError
 
 COORDS = ("shape", "relative")
+#: the largest dof derive() accepts: seven links a leg and a torso (the derivation and
+#: its generated code grow quickly with the dof)
+MAX_DOF = 15
 CONVENTIONS = ("physical", "thesis")
 
 
@@ -27,8 +30,8 @@ def check_dof(dof, coords="relative"):
     Raises
     ------
     ModelError
-        Naming the culprit: a dof that is not an integer >= 2, an even dof in
-        shape coordinates, unknown coords.
+        Naming the culprit: a dof that is not an integer from 2 to :data:`MAX_DOF`,
+        an even dof in shape coordinates, unknown coords.
     """
     if coords not in COORDS:
         raise ModelError(f"unsupported coords {coords!r}: use one of {COORDS}")
@@ -36,6 +39,8 @@ def check_dof(dof, coords="relative"):
         raise ModelError(f"unsupported dof {dof!r}: dof must be an integer >= 2")
     if dof < 2:
         raise ModelError(f"unsupported dof {dof}: a walker needs at least 2 links")
+    if dof > MAX_DOF:
+        raise ModelError(f"unsupported dof {dof}: at most {MAX_DOF} links (MAX_DOF)")
     if coords == "shape" and dof % 2 == 0:
         raise ModelError(
             f"unsupported dof {dof} for coords='shape': shape coordinates (2.22)-(2.24) "

@@ -7,6 +7,7 @@ parameter vector passed to the generated functions.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -46,6 +47,9 @@ def validate_params(names, dof, convention, params=None):
         number, a length, mass or inertia that is not positive, a negative g, a
         centre of mass outside its link.
     """
+    if params is not None and not isinstance(params, Mapping):
+        raise ModelError(f"params must be a dict name -> value (e.g. {{'m1': 5.0}}), "
+                         f"not {type(params).__name__} {params!r}")
     given = default_params(dof, convention) if params is None else dict(params)
     names = list(names)
     thesis_alias = {}
@@ -103,7 +107,7 @@ def validate_params(names, dof, convention, params=None):
     return vals
 
 
-def as_state(x, n, name):
+def as_state(x, n, name, what=None):
     """Validate a state vector: a float vector of length n.
 
     Parameters
@@ -114,6 +118,9 @@ def as_state(x, n, name):
         Expected length (the dof).
     name : str
         Name of the vector in the error message ("q", "dq", "u").
+    what : str, optional
+        What the n entries are, for the message (default: "one entry per coordinate
+        of the dof-n model").
 
     Returns
     -------
@@ -125,10 +132,13 @@ def as_state(x, n, name):
     ModelError
         Naming ``name``, if ``x`` has the wrong shape or contains NaN or inf.
     """
-    a = np.asarray(x, dtype=float)
+    try:
+        a = np.asarray(x, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelError(f"{name} = {x!r} is not a vector of numbers") from None
     if a.shape != (n,):
-        raise ModelError(f"{name} has shape {a.shape}, expected ({n},): one entry per "
-                         f"coordinate of the dof-{n} model")
+        what = what or f"one entry per coordinate of the dof-{n} model"
+        raise ModelError(f"{name} has shape {a.shape}, expected ({n},): {what}")
     if not np.all(np.isfinite(a)):
         raise ModelError(f"{name} contains NaN or inf: {a}")
     return a
@@ -319,7 +329,9 @@ class NumericModel:
         q, dq = self._q(q).tolist(), self._dq(dq).tolist()
         rhs = -self.dyn.h(q, dq, self.p)
         if u is not None:
-            rhs = rhs + self.B @ as_state(u, self.n_inputs, "u")
+            rhs = rhs + self.B @ as_state(u, self.n_inputs, "u",
+                                          f"one torque per input of the dof-{self.dof} "
+                                          f"model ({self.n_inputs} inputs)")
         return np.linalg.solve(self.dyn.D(q, self.p), rhs)
 
     def energy(self, q, dq):

@@ -84,7 +84,7 @@ def compass_gait(m=5.0, m_H=10.0, a=0.5, b=0.5, gamma=np.deg2rad(3.0), g=9.8):
 
     return HybridSystem(flow, guard, reset, accept=accept, check=check,
                         step_length=step_length, dead_time=0.05, t_max=3.0, method="DOP853",
-                        rtol=1e-11, atol=1e-12, name="compass gait")
+                        rtol=1e-11, atol=1e-12, name="compass gait", dim=4)
 
 
 #: recomputed passive period-one gait (thesis-notes.md reference data)

@@ -161,18 +161,55 @@ class HybridSystem:
         tolerances and the largest ``solve_ivp`` step.
     name : str
         For messages.
+    dim : int, optional
+        The state's dimension, when known: states of another length are refused
+        (:meth:`check_state`).
     """
 
     def __init__(self, flow, guard, reset, *, accept=None, check=None, step_length=None,
                  dead_time=0.0, t_max=10.0, method="RK45", Ts=1e-3, rtol=1e-9, atol=1e-11,
-                 max_step=0.01, name=""):
+                 max_step=0.01, name="", dim=None):
         self.flow, self.guard, self.reset = flow, guard, reset
         self.accept, self.check = accept, check
         self._step_length = step_length
+        self.dim = dim
         self.dead_time, self.t_max = dead_time, t_max
         self.method, self.Ts, self.rtol, self.atol = method, Ts, rtol, atol
         self.max_step = max_step      # solve_ivp: a guard crossing twice within one
         self.name = name              # step would be missed, so steps stay short
+
+    def check_state(self, x, name="x"):
+        """Validate a state of this system.
+
+        Parameters
+        ----------
+        x : array_like
+            The state.
+        name : str
+            Its name in the message.
+
+        Returns
+        -------
+        ndarray
+            ``x`` as a float vector.
+
+        Raises
+        ------
+        SimulationError
+            Naming ``name``: not a vector of numbers, of the wrong length (when the
+            system knows its dimension), or with NaN or inf in it.
+        """
+        try:
+            a = np.asarray(x, float)
+        except (TypeError, ValueError):
+            raise SimulationError(f"{name} = {x!r} is not a vector of numbers") from None
+        if a.ndim != 1 or (self.dim is not None and len(a) != self.dim):
+            want = f"({self.dim},)" if self.dim is not None else "a vector"
+            raise SimulationError(f"{name} has shape {a.shape}, expected {want} for the "
+                                  f"state of {self.name or 'this system'}")
+        if not np.all(np.isfinite(a)):
+            raise SimulationError(f"{name} contains NaN or inf: {a}")
+        return a
 
     def step_length(self, x_event):
         """The distance covered by the step that ended at ``x_event``.

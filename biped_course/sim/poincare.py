@@ -125,7 +125,7 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
     """
     def P(x):
         return system.return_map(x, **phase_kw)[0]
-    x = np.asarray(x0, float).copy()
+    x = system.check_state(x0, "x0").copy()
     res = np.inf
     for it in range(1, max_iter + 1):
         Px = P(x)
@@ -169,7 +169,7 @@ def iterate(system, x0, steps, **phase_kw):
     ndarray, shape (k + 1, n)
         The states, x_0 first; k <= ``steps``.
     """
-    xs = [np.asarray(x0, float)]
+    xs = [system.check_state(x0, "x0")]
     for _ in range(steps):
         try:
             x, _ = system.return_map(xs[-1], **phase_kw)

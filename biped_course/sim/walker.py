@@ -830,7 +830,7 @@ class WalkerSystem(HybridSystem):
 
         super().__init__(w.flow, guard, w.reset, accept=accept, check=check,
                          step_length=step_length, t_max=2.0, method="rk4", Ts=1e-3,
-                         name=w.name)
+                         name=w.name or "the walker", dim=2 * n)
 
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
         """Integrate one swing phase, with the compiled kernel for RK4.

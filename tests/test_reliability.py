@@ -1,0 +1,360 @@
+"""Nothing silently wrong: a cache that verifies itself, bounded runs, clean command-line
+errors, interrupts that keep the result, truthful stop reasons, an RK4 accuracy guard,
+strict JSON."""
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import biped_course as bc
+from biped_course import errors, gait
+from biped_course.model import codegen
+from biped_course.sim import poincare
+from biped_course.sim.outcomes import StopReason
+
+
+def strict_json(text):
+    """json.loads that refuses NaN and Infinity, as any strict parser does."""
+    def bad(c):
+        raise ValueError(f"not JSON: {c}")
+    return json.loads(text, parse_constant=bad)
+
+
+def run(*args, env=None, **kw):
+    return subprocess.run([sys.executable, "-m", "biped_course", *args], capture_output=True,
+                          text=True, env={**os.environ, **(env or {})}, **kw)
+
+
+# ---------------------------------------------------------------------------
+# the disk cache verifies itself
+# ---------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def warm_cache():
+    """The session's cache with walk3's model and compiled kernel in it."""
+    gait.walk("walk3", 1)
+    return codegen.cache_root()
+
+
+@pytest.fixture
+def cache_copy(warm_cache, tmp_path):
+    """A private copy of the warm cache (mtimes kept, so numba's cache stays valid) and
+    the folder of walk3's model in it."""
+    root = tmp_path / "cache"
+    shutil.copytree(warm_cache, root, copy_function=shutil.copy2)
+    folder = root / codegen.source_hash() / "dof3_shape_physical"
+    assert (folder / "dynamics.py").exists()
+    return root, folder
+
+
+PROBE = ("import json, warnings, numpy as np, biped_course as bc\n"
+         "from biped_course import gait\n"
+         "warnings.simplefilter('always')\n"
+         "r = gait.walk('walk3', 2)\n"
+         "print(json.dumps({'D22': bc.numeric_model(3, bc.preset('threelink')['params'])"
+         ".D([3.0, 3.3, 0.1])[2, 2], 'x': r.x_final.tolist(), 'steps': r.n_steps}))\n")
+
+
+def probe(root):
+    out = subprocess.run([sys.executable, "-c", PROBE], capture_output=True, text=True,
+                         env={**os.environ, "BIPED_COURSE_CACHE": str(root)})
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout.strip().splitlines()[-1]), out.stderr
+
+
+@pytest.fixture(scope="module")
+def reference(warm_cache):
+    m = bc.numeric_model(3, bc.preset("threelink")["params"])
+    r = gait.walk("walk3", 2)
+    return {"D22": m.D([3.0, 3.3, 0.1])[2, 2], "x": r.x_final}
+
+
+def cache_warnings(stderr):
+    return [ln for ln in stderr.splitlines() if "CacheWarning" in ln]
+
+
+@pytest.mark.parametrize("damage", ["garbage", "plausible edit", "truncated"])
+def test_a_damaged_generated_module_is_regenerated(cache_copy, reference, damage):
+    root, folder = cache_copy
+    f = folder / "dynamics.py"
+    text = f.read_text()
+    f.write_text({"garbage": "this is not python {{{",
+                  "plausible edit": text.replace("J3", "50*J3"),
+                  "truncated": text[: len(text) // 2]}[damage])
+    res, err = probe(root)
+    assert res["D22"] == pytest.approx(reference["D22"], rel=1e-14), "D used the damaged file"
+    np.testing.assert_allclose(res["x"], reference["x"], atol=1e-12)
+    warned = cache_warnings(err)
+    assert len(warned) == 1 and str(f) in warned[0] and "regenerating" in warned[0], err
+    assert codegen.read_verified(f) is not None          # rewritten, and valid
+
+
+def test_a_damaged_kernel_and_pickle_are_regenerated(cache_copy, reference):
+    root, folder = cache_copy
+    kern = next(folder.glob("kernel_*.py"))
+    kern.write_text("def flow(:\n")
+    (folder / "symbolic.pkl").write_bytes(b"\x80\x04 not a pickle")
+    res, err = probe(root)
+    np.testing.assert_allclose(res["x"], reference["x"], atol=1e-12)
+    assert any(str(kern) in w for w in cache_warnings(err)), err
+    out = subprocess.run([sys.executable, "-c", "import biped_course as bc; bc.derive(3)"],
+                         capture_output=True, text=True,
+                         env={**os.environ, "BIPED_COURSE_CACHE": str(root)})
+    assert out.returncode == 0 and "symbolic.pkl" in out.stderr, out.stderr
+
+
+@pytest.mark.parametrize("which", ["nbi", "nbc"])
+def test_a_broken_numba_cache_is_recompiled(cache_copy, which):
+    """A truncated numba index (.nbi) or code file (.nbc) of a kernel function: the
+    function is compiled again, with one warning, and gives the right answer.  (The
+    small check_fall keeps the recompilation short; every kernel function goes through
+    the same first-call guard.)"""
+    root, folder = cache_copy
+    files = sorted((folder / "__pycache__").glob(f"kernel_*.check_fall-*.{which}"))
+    assert files, "the copied cache has no compiled check_fall"
+    for f in files:
+        f.write_bytes(f.read_bytes()[:40])
+    code = ("import warnings, numpy as np\n"
+            "from biped_course import gait\n"
+            "warnings.simplefilter('always')\n"
+            "w = gait.build('walk3')\n"
+            "P = np.array([[0, 0], [0.1, 0.9], [0.3, -0.01], [0.0, 1.3]])\n"
+            "print(w.kern.check_fall(P, 2, 1, 0.5, 1e-3, 0.05))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "BIPED_COURSE_CACHE": str(root)})
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["2"]              # the swing foot through the ground
+    warned = cache_warnings(out.stderr)
+    assert len(warned) == 1 and "numba cache" in warned[0], out.stderr
+
+
+def test_cache_info_and_clear(cache_copy):
+    root, folder = cache_copy
+    env = {"BIPED_COURSE_CACHE": str(root)}
+    info = strict_json(run("cache", "--info", "--json", env=env).stdout)
+    assert info["root"] == str(root) and info["code"] == codegen.source_hash()
+    mine = [e for e in info["entries"] if e["model"] == "dof3_shape_physical" and e["current"]]
+    assert mine and mine[0]["files"] >= 4 and mine[0]["bytes"] > 10_000
+    (root / "notes.txt").write_text("not ours")
+    out = run("cache", "--clear", "--json", env=env)
+    assert out.returncode == 0 and strict_json(out.stdout)["removed"] >= 1
+    assert not folder.exists() and (root / "notes.txt").exists()
+    assert strict_json(run("cache", "--json", env=env).stdout)["entries"] == []
+
+
+def test_an_unwritable_cache_falls_back_to_a_temporary_folder(tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("x")
+    code = ("import biped_course as bc\n"
+            "print(bc.derive(3).numeric().D([3.0, 3.3, 0.1])[0, 0])\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={**os.environ, "BIPED_COURSE_CACHE": str(blocker / "cache")})
+    assert out.returncode == 0, out.stderr
+    assert float(out.stdout) == pytest.approx(bc.numeric_model(3).D([3.0, 3.3, 0.1])[0, 0])
+    warned = cache_warnings(out.stderr)
+    assert len(warned) == 1 and "cannot write the model cache" in warned[0], out.stderr
+
+
+def test_a_failed_write_leaves_no_temporary_file(tmp_path, monkeypatch):
+    target = tmp_path / "dynamics.py"
+
+    def full(self, data):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr(Path, "write_text", full)
+    with pytest.raises(OSError, match="No space"):
+        codegen.write_atomic(target, "x = 1\n")
+    assert list(tmp_path.iterdir()) == []
+
+
+# ---------------------------------------------------------------------------
+# bounded runs
+# ---------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def w3():
+    return gait.build("walk3")
+
+
+def test_dof_has_a_stated_maximum():
+    from biped_course.model.checks import MAX_DOF
+    with pytest.raises(errors.ModelError, match=f"at most {MAX_DOF} links"):
+        bc.derive(1000000001, coords="relative")
+    out = run("generate", "--dof", "1000000001", "--out", "/tmp/never")
+    assert out.returncode == 2 and len(out.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("kw", [dict(steps=10 ** 9), dict(Ts=1e-9), dict(tstep=1e9)])
+def test_walks_that_would_exhaust_memory_are_refused_up_front(w3, kw):
+    args = dict(steps=10)
+    args.update(kw)
+    t = time.perf_counter()
+    with pytest.raises(errors.SimulationError, match="over the budget of 2 GB"):
+        w3.walk(q0=w3.gait["q0"], dq0=w3.gait["dq0"], **args)
+    assert time.perf_counter() - t < 1.0          # refused, not attempted
+
+
+def test_keep_every_thins_samples_but_keeps_steps_exact(w3):
+    full = w3.walk(8, w3.gait["q0"], w3.gait["dq0"])
+    thin = w3.walk(8, w3.gait["q0"], w3.gait["dq0"], keep_every=25)
+    assert len(thin.t) == -(-len(full.t) // 25)
+    np.testing.assert_array_equal(thin.t, full.t[::25])
+    np.testing.assert_array_equal(thin.step_times, full.step_times)
+    np.testing.assert_array_equal(thin.x_final, full.x_final)
+    assert thin.speed == full.speed
+
+
+# ---------------------------------------------------------------------------
+# operating-system errors: one line, checked before the work
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("args,where", [
+    (["walk", "--save", "/nonexistent/w.png"], "/nonexistent"),
+    (["generate", "--out", "/etc/hostname"], "/etc/hostname"),
+    (["generate", "--out", "/etc/hostname/sub"], "/etc/hostname"),
+])
+def test_os_errors_are_one_line_naming_the_path(args, where):
+    t = time.perf_counter()
+    out = run(*args)
+    assert out.returncode == 1, out.stderr
+    lines = out.stderr.strip().splitlines()
+    assert len(lines) == 1 and where in lines[0], out.stderr
+    assert out.stdout == ""
+    assert time.perf_counter() - t < 15          # checked before walking or deriving
+
+
+# ---------------------------------------------------------------------------
+# an interrupt keeps the walk
+# ---------------------------------------------------------------------------
+def test_ctrl_c_returns_the_steps_walked_so_far(w3):
+    p = subprocess.Popen([sys.executable, "-m", "biped_course", "walk", "--steps", "2000",
+                          "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(6)
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=60)
+    assert p.returncode == 130, err
+    res = strict_json(out)
+    assert res["stop_reason"].startswith("interrupted") and 0 < res["steps"] < 2000
+    assert res["speed"] == pytest.approx(0.566, abs=0.02)
+
+
+def test_an_interrupt_inside_a_step_keeps_the_steps_before(w3, monkeypatch):
+    calls = {"n": 0}
+    real = w3.phase
+
+    def phase(*a, **kw):
+        calls["n"] += 1
+        if calls["n"] == 4:
+            raise KeyboardInterrupt
+        return real(*a, **kw)
+    monkeypatch.setattr(w3, "phase", phase)
+    r = w3.walk(10, w3.gait["q0"], w3.gait["dq0"])
+    assert r.outcome.reason is StopReason.INTERRUPTED and r.n_steps == 3
+    assert r.outcome.step == 4 and r.t[-1] < r.t_final + 1e-12
+
+
+# ---------------------------------------------------------------------------
+# stop reasons that tell the truth
+# ---------------------------------------------------------------------------
+def test_a_blow_up_is_divergence_not_a_fall(w3):
+    r = w3.with_(speed_limit=0.5).walk(3, w3.gait["q0"], w3.gait["dq0"])
+    assert r.outcome.reason is StopReason.DIVERGED and not r.fell
+    assert "numerical blow-up, not a fall" in r.stop_reason
+    r2 = w3.with_(speed_limit=0.5).walk(3, w3.gait["q0"], w3.gait["dq0"], method="RK45")
+    assert r2.outcome.reason is StopReason.DIVERGED
+
+
+@pytest.mark.parametrize("method", ["rk4", "RK45"])
+def test_singular_is_reported_where_it_happened(w3, method):
+    q0, dq0 = w3.gait["q0"], w3.gait["dq0"]
+    c0 = w3.controller.decoupling_cond(np.asarray(q0), np.asarray(dq0))
+    r = w3.with_(cond_max=c0 * 1.02).walk(3, q0, dq0, method=method)
+    exc = r.outcome.error
+    assert r.outcome.reason is StopReason.SINGULAR and isinstance(exc, errors.SingularDecouplingError)
+    assert exc.t > 0.01 and exc.cond > c0 * 1.02
+    assert np.abs(exc.q - np.asarray(q0)).max() > 1e-3      # not the initial state
+    # the reported q really has that condition number
+    assert w3.controller.decoupling_cond(exc.q, exc.dq) == pytest.approx(exc.cond, rel=1e-2)
+
+
+def test_rk4_accuracy_guard_refuses_an_inaccurate_step(w3):
+    import re
+    q0, dq0 = w3.gait["q0"], w3.gait["dq0"]
+    r = w3.walk(3, q0, dq0, Ts=0.15)
+    assert r.outcome.reason is StopReason.STEP_TOO_LARGE and "accurate" in r.stop_reason
+    Ts_ok = float(re.search(r"use Ts < ([0-9.e-]+) s", r.stop_reason).group(1))
+    good = w3.walk(3, q0, dq0, Ts=0.95 * Ts_ok)
+    fine = w3.walk(3, q0, dq0)
+    assert good.n_steps == 3
+    assert good.period == pytest.approx(fine.period, rel=1e-3)
+
+
+# ---------------------------------------------------------------------------
+# strict JSON from every command
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("args", [
+    ["walk", "--steps", "3", "--Ts", "1.0", "--json"],
+    ["walk", "--steps", "2", "--json"],
+    ["limit-cycle", "--dof", "3", "--warmup", "5", "--json"],
+    ["design", "--dof", "3", "--json"],
+    ["cache", "--json"],
+    ["bench", "--only", "rhs_dof5", "--json"],
+])
+def test_every_json_output_is_strict_json(args, tmp_path):
+    out = run(*args)
+    assert out.returncode == 0, out.stderr
+    res = strict_json(out.stdout)
+    if args[:4] == ["walk", "--steps", "3", "--Ts"]:
+        assert res["period"] is None and res["speed"] is None and res["steps"] == 0
+    gen = run("generate", "--dof", "3", "--out", str(tmp_path / "g"), "--json")
+    assert gen.returncode == 0 and len(strict_json(gen.stdout)["files"]) == 5
+
+
+# ---------------------------------------------------------------------------
+# the smaller ones: each a one-line error naming the culprit
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("kw,match", [
+    (dict(steps=-3), r"steps = -3: must be a whole number >= 1"),
+    (dict(steps=2.5), r"steps = 2.5"),
+    (dict(steps="3"), r"steps = '3'"),
+    (dict(tstep=float("nan")), r"tstep .* = nan: must be a positive, finite number"),
+    (dict(rtol=float("nan")), r"rtol = nan"),
+    (dict(Tsim=float("nan")), r"Tsim .* = nan"),
+    (dict(keep_every=0), r"keep_every = 0"),
+])
+def test_bad_walk_settings_name_the_culprit(w3, kw, match):
+    args = dict(steps=3, q0=w3.gait["q0"], dq0=w3.gait["dq0"])
+    args.update(kw)
+    with pytest.raises(errors.SimulationError, match=match):
+        w3.walk(**args)
+
+
+def test_gait_walk_with_negative_steps():
+    with pytest.raises(errors.SimulationError, match="steps = -3"):
+        gait.walk("walk3", -3)
+
+
+def test_fixed_point_checks_its_initial_state(w3):
+    hs = w3.hybrid_system()
+    with pytest.raises(errors.SimulationError, match=r"x0 has shape \(4,\), expected \(6,\)"):
+        poincare.fixed_point(hs, np.zeros(4))
+    with pytest.raises(errors.SimulationError, match="x0 contains NaN"):
+        poincare.fixed_point(hs, np.full(6, np.nan))
+
+
+def test_numeric_model_input_messages():
+    num = bc.numeric_model(3)
+    with pytest.raises(errors.ModelError, match=r"one torque per input of the dof-3 model \(2 inputs\)"):
+        num.accel([3, 3, 0], [0, 0, 0], [1, 2, 3])
+    with pytest.raises(errors.ModelError, match="params must be a dict name -> value"):
+        bc.numeric_model(3, [1, 2, 3])
+
+
+def test_bench_with_an_unknown_name():
+    out = run("bench", "--only", "bogus")
+    assert out.returncode == 2 and "unknown benchmark(s) ['bogus']" in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1
