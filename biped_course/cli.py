@@ -98,8 +98,9 @@ def build_parser():
 
 
 def to_json(obj):
-    """JSON text of ``obj`` that a strict parser reads: NaN and infinities become null,
-    numpy scalars and arrays plain numbers and lists.
+    """Write ``obj`` as JSON that a strict parser reads.
+
+    NaN and infinities become null, numpy scalars and arrays plain numbers and lists.
 
     Parameters
     ----------
@@ -216,6 +217,8 @@ def _run(args):
         _emit(res.to_json(), args.json)
     elif args.command == "walk":
         from .course.plots import save_walk
+        if args.steps < 1:
+            raise SystemExit2(f"--steps {args.steps}: walk at least one step")
         if args.save:
             _writable_file(args.save, (".png", ".gif"))
         wk = gaits.build(args.gait or gaits.default_walker(args.dof, args.convention))

@@ -282,15 +282,26 @@ def test_singular_is_reported_where_it_happened(w3, method):
 
 
 def test_rk4_accuracy_guard_refuses_an_inaccurate_step(w3):
+    """Ts = 0.15 s gave a period of 1.283 s against 0.943 s at 1 ms, silently: now it is
+    refused with a suggested Ts, and following the suggestions reaches a walk whose
+    period is within 0.1 % of the 1 ms one.  A stiff gait whose fast modes are barely
+    excited keeps its small but large-|lambda Ts| step."""
     import re
     q0, dq0 = w3.gait["q0"], w3.gait["dq0"]
-    r = w3.walk(3, q0, dq0, Ts=0.15)
-    assert r.outcome.reason is StopReason.STEP_TOO_LARGE and "accurate" in r.stop_reason
-    Ts_ok = float(re.search(r"use Ts < ([0-9.e-]+) s", r.stop_reason).group(1))
-    good = w3.walk(3, q0, dq0, Ts=0.95 * Ts_ok)
     fine = w3.walk(3, q0, dq0)
-    assert good.n_steps == 3
-    assert good.period == pytest.approx(fine.period, rel=1e-3)
+    Ts, tried = 0.15, []
+    for _ in range(4):
+        r = w3.walk(3, q0, dq0, Ts=Ts)
+        tried.append((Ts, r.n_steps))
+        if r.outcome.reason is not StopReason.STEP_TOO_LARGE:
+            break
+        assert "accurate" in r.stop_reason
+        Ts = float(re.search(r"use Ts < ([0-9.e-]+) s", r.stop_reason).group(1))
+    assert r.n_steps == 3, tried
+    assert tried[0] == (0.15, 0) and len(tried) >= 2
+    assert r.period == pytest.approx(fine.period, rel=1e-3)
+    stiff = gait.build("walk3", vmax=[5000.0, 5000.0])       # modes at -5000 1/s
+    assert stiff.walk(1, q0, dq0, Ts=2e-4).n_steps == 1
 
 
 # ---------------------------------------------------------------------------

@@ -21,7 +21,7 @@ import numpy as np
 from ..control.controller import Controller
 from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
 from ..model.numeric import as_state
-from .hybrid import HybridSystem, Phase, check_method, jacobian
+from .hybrid import HybridSystem, Phase, check_method, jacobian, rk4_step
 from .kernel import STATUS, kernel
 from .outcomes import Outcome, StopReason
 
@@ -65,54 +65,10 @@ def rk4_max_step(lam):
     return lo
 
 
-#: largest relative one-step error of RK4 on a mode of the closed loop that a walk
-#: accepts, |R(lambda Ts) - exp(lambda Ts)| / |exp(lambda Ts)| (about 1e-4 of the motion
-#: per step, so a step's error stays well below a millimetre over a walk's hundred
-#: steps at Ts = 1 ms)
+#: largest local error of one RK4 step that a walk accepts, estimated by step doubling
+#: on the state a step starts from (right after an impact, where the outputs' transient
+#: lives) [rad, rad/s]; for walk3 it keeps the period within about 0.05 % of Ts = 1 ms
 RK4_TOLERANCE = 1e-4
-
-
-def rk4_local_error(z):
-    """Relative one-step error of RK4 on the mode y' = lambda y.
-
-    Parameters
-    ----------
-    z : complex or array_like
-        lambda h: an eigenvalue times the step.
-
-    Returns
-    -------
-    float or ndarray
-        |R(z) - exp(z)| / |exp(z)|, with R the RK4 stability function.
-    """
-    z = np.asarray(z, complex)
-    R = 1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24
-    return np.abs(R - np.exp(z)) / np.abs(np.exp(z))
-
-
-def rk4_accurate_step(lam, tol=RK4_TOLERANCE):
-    """The largest step h whose RK4 one-step error on the mode lambda is within tol.
-
-    Parameters
-    ----------
-    lam : complex
-        Eigenvalue of the linearized flow [1/s].
-    tol : float
-        The accepted relative one-step error (:data:`RK4_TOLERANCE`).
-
-    Returns
-    -------
-    float
-        h [s], by bisection.
-    """
-    lo, hi = 0.0, 10.0 / max(abs(lam), 1e-300)
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        if rk4_local_error(lam * mid) <= tol:
-            lo = mid
-        else:
-            hi = mid
-    return lo
 
 
 def _interrupted(exc):
@@ -500,8 +456,8 @@ class Walker:
         ------
         IntegratorStepError
             If a stable mode of the closed loop at x has |R(lam Ts)| > 1 (Re lam < 0),
-            or a mode's relative one-step error exceeds :data:`RK4_TOLERANCE`; the
-            message gives the largest safe (or accurate) step.
+            or one step's local error (step doubling) exceeds :data:`RK4_TOLERANCE`;
+            the message gives the largest safe (or accurate) step.
         """
         lam = self.closed_loop_eigenvalues(x)
         bad = [v for v in lam if v.real < 0 and rk4_amplification(v * Ts) > 1 + 1e-9]
@@ -513,14 +469,34 @@ class Walker:
                 f"lambda = {worst:.4g} 1/s gives |R(lambda Ts)| = "
                 f"{rk4_amplification(worst * Ts):.3g} > 1, so RK4 would diverge; "
                 f"use Ts < {h:.3g} s")
-        err = rk4_local_error(lam * Ts)
-        if err.max() > RK4_TOLERANCE:
-            worst = lam[int(np.argmax(err))]
-            h = min(rk4_accurate_step(v) for v, e in zip(lam, err) if e > RK4_TOLERANCE)
+        err = self.rk4_local_error(x, Ts)
+        if err > RK4_TOLERANCE:
+            h = 0.9 * Ts * (RK4_TOLERANCE / err) ** 0.2          # the error grows as Ts^5
             raise IntegratorStepError(
-                f"the RK4 step Ts = {Ts:g} s is too large for an accurate walk: the closed "
-                f"loop's mode lambda = {worst:.4g} 1/s has a one-step error of "
-                f"{err.max():.2g} (tolerance {RK4_TOLERANCE:g}); use Ts < {h:.3g} s")
+                f"the RK4 step Ts = {Ts:g} s is too large for an accurate walk: one step "
+                f"from this state is off by about {err:.2g} (step doubling; tolerance "
+                f"{RK4_TOLERANCE:g}); use Ts < {h:.3g} s")
+
+    def rk4_local_error(self, x, Ts):
+        """Estimate the local error of one RK4 step by step doubling.
+
+        Parameters
+        ----------
+        x : ndarray, shape (2n,)
+            The state the step starts from.
+        Ts : float
+            The step [s].
+
+        Returns
+        -------
+        float
+            max |x(Ts) by one step - x(Ts) by two half steps| / 15 (Richardson's
+            estimate for a fourth-order method) [rad, rad/s].
+        """
+        f = self.flow
+        one = rk4_step(f, 0.0, x, Ts)
+        two = rk4_step(f, Ts / 2, rk4_step(f, 0.0, x, Ts / 2), Ts / 2)
+        return float(np.abs(one - two).max() / 15)
 
     # -- one step --------------------------------------------------------------
     def _controller_samples(self, X):
