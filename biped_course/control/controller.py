@@ -7,7 +7,23 @@ from __future__ import annotations
 
 import numpy as np
 
+from scipy.linalg import lapack
+
 from ..errors import DesignError, SingularDecouplingError  # noqa: F401  (re-exported)
+
+
+def _solve(A, b):
+    """A^-1 b by LAPACK's gesv, without numpy's per-call overhead (a few microseconds
+    count: the closed loop is evaluated four times per RK4 step)."""
+    x, info = lapack.dgesv(A, b)[2:]
+    if info != 0:
+        raise np.linalg.LinAlgError("singular matrix")
+    return x
+
+
+def _singular_values(A):
+    """Singular values of A, largest first (LAPACK's gesdd)."""
+    return lapack.dgesdd(A, compute_uv=0)[1]
 
 
 class Controller:
@@ -58,6 +74,7 @@ class Controller:
         self.u_max = u_max
         self.cond_max = cond_max
         self._B = model.B
+        self._rhs = np.column_stack([model.B, np.zeros(model.dof)])   # [B, h], h per call
         self._dyn, self._p = model.dyn, model.p
 
     def lie(self, q, dq):
@@ -122,6 +139,28 @@ class Controller:
         """
         return np.column_stack([y, dy]).ravel()
 
+    def _pass(self, q, dq, t=None, v=None):
+        """One pass of the closed loop (fig. 3.1): one linear solve with D for
+        [D^-1 B, D^-1 h], the outputs, the LQR, the decoupling solve, saturation.
+        Returns (ddq, M, u, y, dy, cond)."""
+        ql, dql = list(q), list(dq)
+        rhs = self._rhs
+        rhs[:, -1] = self._dyn.h(ql, dql, self._p)
+        X = _solve(self._dyn.D(ql, self._p), rhs)
+        y, dy, H, curv = self.outputs.evaluate(q, dq)
+        XB, Xh = X[:, :-1], X[:, -1]
+        A = H @ XB
+        Lf2 = curv - H @ Xh
+        if v is None:
+            v = -self.K @ np.column_stack([y, dy]).ravel()
+        sv = _singular_values(A)
+        cond = sv[0] / sv[-1] if sv[-1] > 0 else np.inf
+        if not np.isfinite(cond) or cond > self.cond_max:
+            raise SingularDecouplingError(q, dq, cond, t)
+        M = _solve(A, v - Lf2)
+        u = M if self.u_max is None else np.clip(M, -self.u_max, self.u_max)
+        return XB @ u - Xh, M, u, y, dy, cond
+
     def torques(self, q, dq, t=None, v=None):
         """Evaluate the control law at a state.
 
@@ -150,15 +189,38 @@ class Controller:
         SingularDecouplingError
             Where L_g L_f h is singular (condition number above ``cond_max``).
         """
-        y, dy, A, Lf2 = self.lie(q, dq)
-        if v is None:
-            v = -self.K @ self.z(y, dy)
-        cond = np.linalg.cond(A)
-        if not np.isfinite(cond) or cond > self.cond_max:
-            raise SingularDecouplingError(q, dq, cond, t)
-        M = np.linalg.solve(A, v - Lf2)
-        u = M if self.u_max is None else np.clip(M, -self.u_max, self.u_max)
-        return M, u, y, dy
+        return self._pass(np.asarray(q, float), np.asarray(dq, float), t, v)[1:5]
+
+    def flow(self, t, x, out=None):
+        """dx/dt of the controlled swing phase, in numpy (what the compiled kernel's
+        ``flow`` computes).
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (for the error message).
+        x : ndarray, shape (2n,)
+            State [q; dq].
+        out : ndarray, shape (4m + 1,), optional
+            Filled with [M, u, y, dy, cond].
+
+        Returns
+        -------
+        ndarray, shape (2n,)
+            [dq; ddq].
+
+        Raises
+        ------
+        SingularDecouplingError
+            Where L_g L_f h is singular.
+        """
+        n, m = self.model.dof, self.outputs.m
+        q, dq = x[:n], x[n:]
+        ddq, M, u, y, dy, cond = self._pass(q, dq, t)
+        if out is not None:
+            out[:m], out[m:2 * m], out[2 * m:3 * m], out[3 * m:4 * m] = M, u, y, dy
+            out[4 * m] = cond
+        return np.concatenate([dq, ddq])
 
     def closed_loop(self, v=None):
         """f(t, x) of the controlled swing phase, x = [q; dq].
@@ -175,16 +237,12 @@ class Controller:
             decoupling matrix is singular.
         """
         n = self.model.dof
-        dyn, p, B = self._dyn, self._p, self._B
 
         def f(t, x):
-            q, dq = x[:n], x[n:]
-            _, u, _, _ = self.torques(q, dq, t, None if v is None else v(t))
-            ql, dql = list(q), list(dq)
-            ddq = np.linalg.solve(dyn.D(ql, p), B @ u - dyn.h(ql, dql, p))
-            return np.concatenate([dq, ddq])
+            x = np.asarray(x, float)
+            ddq = self._pass(x[:n], x[n:], t, None if v is None else v(t))[0]
+            return np.concatenate([x[n:], ddq])
         return f
-
 
 def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=1e-10,
                     atol=1e-10):

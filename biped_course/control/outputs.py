@@ -300,15 +300,26 @@ def bezier(alpha, s):
     if M == 0:
         z = np.zeros(alpha.shape[0])
         return alpha[:, 0].copy(), z, z.copy()
+    c0, c1, c2 = _binomials(M)
+    sp = s ** np.arange(M + 1)
+    sq = (1.0 - s) ** np.arange(M + 1)
+    b = alpha @ (c0 * sp * sq[::-1])
+    d1 = alpha[:, 1:] - alpha[:, :-1]
+    dd1 = M * (d1 @ (c1 * sp[:M] * sq[M - 1::-1]))
+    dd2 = (M * (M - 1) * ((d1[:, 1:] - d1[:, :-1]) @ (c2 * sp[:M - 1] * sq[M - 2::-1]))) \
+        if M >= 2 else np.zeros(alpha.shape[0])
+    return b, dd1, dd2
 
-    def basis(deg, s):
-        return np.array([comb(deg, k) * s ** k * (1 - s) ** (deg - k) for k in range(deg + 1)])
-    b = alpha @ basis(M, s)
-    d1 = M * (np.diff(alpha, axis=1) @ basis(M - 1, s))
-    d2 = (M * (M - 1) * (np.diff(alpha, 2, axis=1) @ basis(M - 2, s))) if M >= 2 \
-        else np.zeros(alpha.shape[0])
-    return b, d1, d2
 
+_BINOMIALS = {}
+
+
+def _binomials(M):
+    """The binomial coefficients C(deg, k), k = 0..deg, for deg = M, M - 1, M - 2."""
+    if M not in _BINOMIALS:
+        _BINOMIALS[M] = tuple(np.array([comb(d, k) for k in range(d + 1)], float)
+                              for d in (M, M - 1, max(M - 2, 0)))
+    return _BINOMIALS[M]
 
 @dataclass
 class VirtualConstraints(OutputFamily):
@@ -467,10 +478,11 @@ class VirtualConstraints(OutputFamily):
             (dH/dt) dq [rad/s^2].
         """
         q, dq = np.asarray(q, float), np.asarray(dq, float)
-        b, d1, d2 = self._hd(q)
-        H = self.H0 - np.outer(d1, self.c)
+        k = 1.0 / (self.theta_end - self.theta_start)
+        b, d1, d2 = bezier(self.alpha, (self.c @ q + self.theta0 - self.theta_start) * k)
+        H = self.H0 - (d1 * k)[:, None] * self.c
         th_dot = self.c @ dq
-        return self.H0 @ q - b, H @ dq, H, -d2 * th_dot * th_dot
+        return self.H0 @ q - b, H @ dq, H, (-k * k * th_dot * th_dot) * d2
 
     def symbolic(self, q):
         """y(q) as sympy expressions (for display and the Lie-derivative engine).

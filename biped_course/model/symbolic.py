@@ -163,6 +163,7 @@ class SymbolicModel:
                "(Ek, Ep) (2.3)-(2.6).", cse),
             fs("masses", [ap], [((n,), masses)], "Link masses.", cse),
             fs("inertias", [ap], [((n,), inertias)], "Link moments of inertia J_i.", cse),
+            self._structure_source(cse),
         ]
         kin = [
             fs("positions", [aq, ap], [mo(pos)], "Endpoints p_0..p_n, one row each (2.22)-(2.24).", cse),
@@ -184,7 +185,7 @@ class SymbolicModel:
         return {
             "dynamics": codegen.module_source(
                 "Swing-phase dynamics D qdd + C qd + G = B u (2.27).", meta, dyn,
-                what="derive()") + f"\nN_INPUTS = {self.n_inputs}\n",
+                self._structure_constants(), what="derive()") + f"\nN_INPUTS = {self.n_inputs}\n",
             "kinematics": codegen.module_source(
                 "Forward kinematics (2.21)-(2.24) and centre of gravity (3.3).", meta, kin,
                 what="derive()") + "\n" + kin_meta,
@@ -192,6 +193,33 @@ class SymbolicModel:
                 "Impact model (2.51)-(2.74).", meta, imp, {"Q": Q, "PI": Pi},
                 what="derive()"),
         }
+
+    def _structure_constants(self):
+        st = self.structure
+        return {"PSI_A": [[float(v) for v in row] for row in st["A"].tolist()],
+                "PSI_B": [float(v) for v in st["b"]]}
+
+    def _structure_source(self, cse=True):
+        """``structure(p)``: the parameter-dependent arrays of the planar structure
+        (:func:`lagrange.planar_structure`) that the one compiled kernel of every model
+        evaluates D, h and the positions from: mu, D0, g gamma and Lambda (p_i =
+        sum_j Lambda_ij u(psi_j))."""
+        from .kinematics import point_terms
+        st = self.structure
+        n = self.dof
+        psis = [lk.psi for lk in self.chain.links]
+        pts = point_terms(self.chain, [s[0] for s in self.link_symbols])
+        lam = sp.zeros(len(pts), n)
+        for i, terms in enumerate(pts):
+            for c, psi in terms:
+                lam[i, psis.index(psi)] += c
+        g = self.params["g"]
+        return codegen.function_source(
+            "structure", [("p", list(self.params.values()))],
+            [codegen.matrix_output(st["mu"]), codegen.matrix_output(st["D0"]),
+             ((n,), list(g * st["gamma"])), codegen.matrix_output(lam)],
+            "(mu, D0, g gamma, Lambda) of the planar structure, for the compiled kernel.",
+            cse)
 
     def outputs_source(self, outputs, cse=True):
         """Source of a standalone ``outputs.py`` (the thesis's y and lin modules).

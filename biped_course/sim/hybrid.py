@@ -108,8 +108,8 @@ class Phase:
     info: dict = field(default_factory=dict)
 
 
-def rk4_step(f, t, x, dt):
-    """One classical Runge-Kutta (RK4) step.
+def rk4_step(f, t, x, dt, k1=None):
+    """One classical Runge-Kutta step of dx/dt = f(t, x).
 
     Parameters
     ----------
@@ -120,19 +120,21 @@ def rk4_step(f, t, x, dt):
     x : ndarray
         State at the start of the step.
     dt : float
-        Step length [s].
+        Step [s].
+    k1 : ndarray, optional
+        f(t, x), when the caller has it already (the bisection on an impact's step
+        reuses it).
 
     Returns
     -------
     ndarray
-        The state at ``t + dt``.
+        The state after the step.
     """
-    k1 = f(t, x)
+    k1 = f(t, x) if k1 is None else k1
     k2 = f(t + dt / 2, x + dt / 2 * k1)
     k3 = f(t + dt / 2, x + dt / 2 * k2)
     k4 = f(t + dt, x + dt * k3)
     return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-
 
 class HybridSystem:
     """A hybrid system: a flow, a guard and a reset (thesis fig. 2.2).
@@ -164,15 +166,22 @@ class HybridSystem:
     dim : int, optional
         The state's dimension, when known: states of another length are refused
         (:meth:`check_state`).
+    flow_out : callable, optional
+        ``flow_out(t, x, out) -> dx/dt`` that also fills ``out`` (length ``out_size``)
+        with quantities to record; fixed-step RK4 phases then keep one row per sample
+        in ``Phase.info["out"]`` (the walker records its torques and outputs so).
+    out_size : int
+        Length of ``flow_out``'s row.
     """
 
     def __init__(self, flow, guard, reset, *, accept=None, check=None, step_length=None,
                  dead_time=0.0, t_max=10.0, method="RK45", Ts=1e-3, rtol=1e-9, atol=1e-11,
-                 max_step=0.01, name="", dim=None):
+                 max_step=0.01, name="", dim=None, flow_out=None, out_size=0):
         self.flow, self.guard, self.reset = flow, guard, reset
         self.accept, self.check = accept, check
         self._step_length = step_length
         self.dim = dim
+        self.flow_out, self.out_size = flow_out, out_size
         self.dead_time, self.t_max = dead_time, t_max
         self.method, self.Ts, self.rtol, self.atol = method, Ts, rtol, atol
         self.max_step = max_step      # solve_ivp: a guard crossing twice within one
@@ -270,33 +279,49 @@ class HybridSystem:
 
     def _phase_rk4(self, x0, t0, Ts, t_max):
         f, g = self.flow, self.guard
-        ts, xs = [t0], [x0]
+        ts, xs, rows = [t0], [x0], []
         t, x = t0, x0
         gx = g(t, x)
+
+        def first_stage(t, x):
+            """f(t, x) at a sample, recording flow_out's row for it."""
+            if self.flow_out is None:
+                return f(t, x)
+            row = np.empty(self.out_size)
+            dx = self.flow_out(t, x, row)
+            rows.append(row)
+            return dx
+
+        def done(status, te, xe):
+            if self.flow_out is not None and len(rows) < len(ts):
+                first_stage(ts[-1], xs[-1])
+            info = {} if self.flow_out is None else {"out": np.array(rows)}
+            return Phase(np.array(ts), np.array(xs), status, te, xe, info)
+
         while t - t0 < t_max:
-            xn = rk4_step(f, t, x, Ts)
+            k1 = first_stage(t, x)
+            xn = rk4_step(f, t, x, Ts, k1)
             if not np.all(np.isfinite(xn)):
-                return Phase(np.array(ts), np.array(xs), "diverged", t, x)
+                return done("diverged", t, x)
             gn = g(t + Ts, xn)
             if (gx > 0 >= gn and t + Ts - t0 > self.dead_time
                     and self._accepts(t + Ts, xn)):
                 lo, hi = 0.0, Ts
                 for _ in range(50):
                     mid = (lo + hi) / 2
-                    if g(t + mid, rk4_step(f, t, x, mid)) > 0:
+                    if g(t + mid, rk4_step(f, t, x, mid, k1)) > 0:
                         lo = mid
                     else:
                         hi = mid
-                xe = rk4_step(f, t, x, hi)
-                return Phase(np.array(ts), np.array(xs), "impact", t + hi, xe)
+                return done("impact", t + hi, rk4_step(f, t, x, hi, k1))
             t, x, gx = t + Ts, xn, gn
             ts.append(t)
             xs.append(x)
             if self.check is not None:
                 why = self.check(t, x)
                 if why:
-                    return Phase(np.array(ts), np.array(xs), why, t, x)
-        return Phase(np.array(ts), np.array(xs), "timeout", t, x)
+                    return done(why, t, x)
+        return done("timeout", t, x)
 
     def _phase_ivp(self, x0, t0, Ts, t_max, method, rtol, atol):
         f, g = self.flow, self.guard

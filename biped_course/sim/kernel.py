@@ -1,51 +1,195 @@
-"""The compiled closed-loop kernel of the walking simulator.
+"""The compiled closed-loop kernel of the walking simulator: one for every model.
 
 :mod:`.kernel_template` holds the RK4 integration of a swing phase under the
-IO-linearizing LQR controller, written once for every model.  :func:`kernel` pastes a
-model's generated ``D``, ``h`` and ``positions`` in front of it, writes the result to
-the model's disk-cache folder (keyed by the template's hash) and imports it; numba
-compiles it there once per machine (without numba, or with BIPED_COURSE_NO_NUMBA=1,
-the same code runs as plain Python).
+IO-linearizing LQR controller, written once for every planar chain: a model enters as
+the arrays of its planar structure (:func:`model_arrays`).  :func:`kernel` copies the
+template into the disk cache (``<cache>/kernels/kernel_<hash of the template>.py``) and
+imports it from there; numba compiles it once per machine, for every model at once.
+
+A compile takes a while (tens of seconds on a small machine), so by default
+(``BIPED_COURSE_KERNEL=auto``) a walk never waits for it: when the compiled kernel is
+not ready, :func:`ready_kernel` starts the compilation in a background process and
+returns None, and the walker runs the same closed loop in numpy meanwhile.  Later
+walks use the compiled kernel as soon as it is there.  ``BIPED_COURSE_KERNEL=wait``
+compiles in the foreground instead (the tests use it, so every run takes one path);
+``python`` never compiles.  Without numba (or with BIPED_COURSE_NO_NUMBA=1) the
+template runs as plain Python.
 """
 from __future__ import annotations
 
 import hashlib
+import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
+import numpy as np
+
 from ..model import codegen
-from ..model.loader import ensure_generated
 
 #: the kernel's status codes (:data:`kernel_template.RUNNING` ...)
 STATUS = {0: "running", 1: "impact", 2: "fall", 3: "timeout", 4: "singular", 5: "diverged"}
 
 TEMPLATE = Path(__file__).with_name("kernel_template.py")
+MODES = ("auto", "wait", "python")
+_STATE = {"module": None, "spawned": False}
 
 
-def kernel(model):
-    """Load the compiled kernel module of a model, writing it first if missing.
+def mode():
+    """The kernel mode: ``$BIPED_COURSE_KERNEL`` (auto, wait or python), default auto.
+
+    Returns
+    -------
+    str
+        The mode.
+
+    Raises
+    ------
+    SimulationError
+        For a value that is not one of :data:`MODES`.
+    """
+    from ..errors import SimulationError
+    m = os.environ.get("BIPED_COURSE_KERNEL", "auto")
+    if m not in MODES:
+        raise SimulationError(f"BIPED_COURSE_KERNEL={m!r}: use one of {MODES}")
+    return m
+
+
+def _paths():
+    template = TEMPLATE.read_text()
+    stem = f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}"
+    folder = codegen.cache_root() / "kernels"
+    return template, folder / f"{stem}.py", folder / f"{stem}.ready", folder / f"{stem}.lock"
+
+
+def kernel():
+    """The kernel module (compiled on first call of each function), wrapped so that a
+    broken numba cache is recompiled (:class:`SafeKernel`).
+
+    Returns
+    -------
+    SafeKernel
+        Its functions: ``flow``, ``rk4_phase``, ``check_fall``, ``D``, ``h``,
+        ``positions`` ...
+    """
+    if _STATE["module"] is None:
+        template, path, _, _ = _paths()
+        name = f"biped_course_gen.kernels.{path.stem}"
+        _STATE["module"] = SafeKernel(codegen.load_verified_module(path, name, lambda: template),
+                                      path, name)
+    return _STATE["module"]
+
+
+def is_ready():
+    """Whether the compiled kernel is in the cache (or there is nothing to compile).
+
+    Returns
+    -------
+    bool
+        True when a compilation finished on this machine (a marker file beside the
+        kernel), or numba is not used.
+    """
+    if os.environ.get("BIPED_COURSE_NO_NUMBA"):
+        return True
+    return _paths()[2].exists()
+
+
+def ready_kernel():
+    """The kernel to walk with now, or None to walk in numpy meanwhile.
+
+    Returns
+    -------
+    SafeKernel or None
+        ``auto``: the kernel when compiled, else None (and a background compilation
+        is started, once); ``wait``: the kernel, compiled here first if needed;
+        ``python``: None.
+    """
+    m = mode()
+    if m == "python":
+        return None
+    if is_ready():
+        return kernel()
+    if m == "wait":
+        compile_now()
+        return kernel()
+    _spawn_compile()
+    return None
+
+
+def _spawn_compile():
+    """Start ``compile_now()`` in a background process (once per process, and not
+    while another process holds the lock)."""
+    if _STATE["spawned"]:
+        return
+    _STATE["spawned"] = True
+    _, path, _, lock = _paths()
+    lock.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        if lock.exists() and time.time() - lock.stat().st_mtime < 600:
+            return                                   # another process is compiling
+        lock.write_text(str(os.getpid()))
+        subprocess.Popen([sys.executable, "-c",
+                          "from biped_course.sim.kernel import compile_now; compile_now()"],
+                         stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True,
+                         env={**os.environ, "BIPED_COURSE_KERNEL": "wait"})
+    except OSError:
+        pass                      # no background compile: the numpy path still walks
+
+
+def compile_now():
+    """Compile every kernel function for the argument types the walker passes, then
+    write the marker that :func:`is_ready` looks for.
+
+    Returns
+    -------
+    float
+        The seconds the compilation took.
+    """
+    t0 = time.perf_counter()
+    k = kernel()
+    n, m = 3, 2
+    A = np.eye(n)
+    arrays = (A, np.zeros(n), np.eye(n), np.eye(n), np.zeros(n), np.zeros((n + 1, n)),
+              np.zeros((n, n)))
+    ctrl = (np.ones((n, m)), np.ones((m, n)), np.ones((m, 2)), np.zeros(n),
+            np.array([0.0, 0.0, 1.0]), np.ones((m, 2 * m)), np.zeros(m), 1e8)
+    x = np.r_[np.full(n, 3.0), np.zeros(n)]
+    out = np.empty(4 * m + 1)
+    k.flow(x, *arrays, *ctrl, out)
+    T, X, CO = np.empty(8), np.empty((8, 2 * n)), np.empty((8, 4 * m + 1))
+    k.rk4_phase(x, 1e-3, 2e-3, *arrays, *ctrl, 1, 1, 0.0, 0.5, 1e-3, False, 1e3, T, X, CO)
+    k.check_fall(np.zeros((n + 1, 2)), 1, 1, 0.5, 1e-3, 0.0)
+    k.D(x[:n], A, arrays[1], arrays[2], arrays[3])
+    k.h(x[:n], x[n:], A, arrays[1], arrays[2], arrays[4], arrays[6])
+    k.positions(x[:n], A, arrays[1], arrays[5])
+    _, _, ready, lock = _paths()
+    codegen.write_atomic(ready, f"{time.perf_counter() - t0:.1f} s\n")
+    lock.unlink(missing_ok=True)
+    return time.perf_counter() - t0
+
+
+def model_arrays(model):
+    """A model as the arrays of its planar structure, the kernel's model arguments.
 
     Parameters
     ----------
     model : NumericModel
-        The compiled model (:class:`~biped_course.model.numeric.NumericModel`).
+        The compiled model.
 
     Returns
     -------
-    module
-        The kernel, with its ``flow``, ``rk4_phase`` and ``check_fall``.
+    tuple of ndarray
+        (A, b, mu, D0, g gamma, Lambda, Dd): psi = A q + b, the structure of
+        :func:`~biped_course.model.lagrange.planar_structure`, the endpoints' matrix
+        Lambda and the damping matrix Dd (zero for a lossless model).
     """
-    key = codegen.model_key(model.dof, model.coords, model.convention)
-    ensure_generated(model.dof, model.coords, model.convention)
-    folder = codegen.cache_dir(key)
-    template = TEMPLATE.read_text()
-    path = folder / f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}.py"
-
-    def source():
-        return (codegen.read_verified(folder / "dynamics.py").decode() + "\n"
-                + codegen.read_verified(folder / "kinematics.py").decode() + "\n" + template
-                + "\nD = jit(D)\nh = jit(h)\npositions = jit(positions)\n")
-    name = f"biped_course_gen.{folder.parent.name}.{key}.{path.stem}"
-    return SafeKernel(codegen.load_verified_module(path, name, source), path, name)
+    mu, D0, gg, Lam = model.dyn.structure(model.p)
+    damping = getattr(model, "damping_matrix", None)
+    Dd = np.zeros((model.dof, model.dof)) if damping is None else damping
+    return tuple(np.ascontiguousarray(a, float) for a in
+                 (model.dyn.PSI_A, model.dyn.PSI_B, mu, D0, gg, Lam, Dd))
 
 
 class SafeKernel:
@@ -91,7 +235,6 @@ class SafeKernel:
         return first_call
 
     def _recompile(self, exc):
-        import sys
         import warnings
 
         from ..errors import CacheWarning

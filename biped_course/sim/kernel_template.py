@@ -1,10 +1,13 @@
-"""The closed-loop RK4 kernel of the walking simulator, written once for every model.
+"""The closed-loop RK4 kernel of the walking simulator: one for every model.
 
-This file is not imported as a module.  Its source is appended to a model's generated
-dynamics and kinematics code (``D``, ``h``, ``positions``) to form that model's
-``kernel.py`` in the disk cache, where numba compiles it (``cache=True``: once per
-machine).  Without numba (or with BIPED_COURSE_NO_NUMBA=1) the same code runs as
-plain Python, slower but identical.
+Every planar chain has the structure of :func:`biped_course.model.lagrange.planar_structure`:
+link orientations psi = A q + b, D = A' M(psi) A + D0 with M_ab = mu_ab cos(psi_a - psi_b),
+h = A' f with f_a = sum_b mu_ab sin(psi_a - psi_b) w_b^2 - g gamma_a sin(psi_a) (w = A qd),
+and endpoints p_i = sum_j Lambda_ij u(psi_j).  So the kernel takes a model as the arrays
+(A, b, mu, D0, g gamma, Lambda, Dd) -- Dd a constant damping matrix, h += Dd qd -- and is
+compiled by numba once per machine for all models (``cache=True``).  :mod:`.kernel`
+copies this file into the disk cache and imports it from there.  Without numba (or
+with BIPED_COURSE_NO_NUMBA=1) the same code runs as plain Python, slower but identical.
 Status codes are those of :data:`biped_course.sim.kernel.STATUS`.
 """
 import math
@@ -26,6 +29,180 @@ except ImportError:                      # pure-numpy fallback
     COMPILED = False
 
 RUNNING, IMPACT, FALL, TIMEOUT, SINGULAR, DIVERGED = 0, 1, 2, 3, 4, 5
+
+
+@jit
+def matvec(A, x):
+    """A x with loops (numba compiles @ through BLAS, which takes seconds)."""
+    out = np.zeros(A.shape[0])
+    for i in range(A.shape[0]):
+        for j in range(A.shape[1]):
+            out[i] += A[i, j] * x[j]
+    return out
+
+
+@jit
+def matmul(A, B):
+    """A B with loops (see :func:`matvec`)."""
+    out = np.zeros((A.shape[0], B.shape[1]))
+    for i in range(A.shape[0]):
+        for k in range(A.shape[1]):
+            a = A[i, k]
+            for j in range(B.shape[1]):
+                out[i, j] += a * B[k, j]
+    return out
+
+
+@jit
+def gauss_solve(A, b):
+    """A^-1 b for a small square A (Gaussian elimination with partial pivoting; numba
+    compiles these loops in well under a second, np.linalg in ten).  b: (n, k)."""
+    n = A.shape[0]
+    M = A.copy()
+    X = b.copy()
+    for k in range(n):
+        p = k
+        big = abs(M[k, k])
+        for i in range(k + 1, n):
+            if abs(M[i, k]) > big:
+                big = abs(M[i, k])
+                p = i
+        if p != k:
+            for j in range(n):
+                M[k, j], M[p, j] = M[p, j], M[k, j]
+            for j in range(X.shape[1]):
+                X[k, j], X[p, j] = X[p, j], X[k, j]
+        for i in range(k + 1, n):
+            f = M[i, k] / M[k, k]
+            for j in range(k, n):
+                M[i, j] -= f * M[k, j]
+            for j in range(X.shape[1]):
+                X[i, j] -= f * X[k, j]
+    for k in range(n - 1, -1, -1):
+        for j in range(X.shape[1]):
+            v = X[k, j]
+            for i in range(k + 1, n):
+                v -= M[k, i] * X[i, j]
+            X[k, j] = v / M[k, k]
+    return X
+
+
+@jit
+def cond2(A):
+    """The 2-norm condition number of a small square A: its singular values by
+    one-sided Jacobi rotations (Hestenes), largest over smallest."""
+    U = A.copy()
+    n = U.shape[1]
+    for sweep in range(60):
+        off = 0.0
+        for i in range(n - 1):
+            for j in range(i + 1, n):
+                a = 0.0
+                b = 0.0
+                g = 0.0
+                for r in range(U.shape[0]):
+                    a += U[r, i] * U[r, i]
+                    b += U[r, j] * U[r, j]
+                    g += U[r, i] * U[r, j]
+                if g == 0.0 or abs(g) <= 1e-15 * math.sqrt(a * b):
+                    continue
+                off = max(off, abs(g) / math.sqrt(a * b))
+                zeta = (b - a) / (2.0 * g)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                cs = 1.0 / math.sqrt(1.0 + t * t)
+                sn = cs * t
+                for r in range(U.shape[0]):
+                    ui = U[r, i]
+                    U[r, i] = cs * ui - sn * U[r, j]
+                    U[r, j] = sn * ui + cs * U[r, j]
+        if off <= 1e-15:
+            break
+    smax = 0.0
+    smin = math.inf
+    for j in range(n):
+        v = 0.0
+        for r in range(U.shape[0]):
+            v += U[r, j] * U[r, j]
+        v = math.sqrt(v)
+        smax = max(smax, v)
+        smin = min(smin, v)
+    return smax / smin if smin > 0.0 else math.inf
+
+
+@jit
+def psi_of(q, A, bb):
+    """Link orientations psi = A q + b."""
+    n = A.shape[0]
+    psi = np.empty(n)
+    for a in range(n):
+        v = bb[a]
+        for j in range(q.shape[0]):
+            v += A[a, j] * q[j]
+        psi[a] = v
+    return psi
+
+
+@jit
+def D(q, A, bb, mu, D0):
+    """Mass matrix D = A' M(psi) A + D0 (2.30)."""
+    n = q.shape[0]
+    k = A.shape[0]
+    psi = psi_of(q, A, bb)
+    MA = np.zeros((k, n))
+    for a in range(k):
+        for c in range(k):
+            mac = mu[a, c] * math.cos(psi[a] - psi[c]) if a != c else mu[a, a]
+            for j in range(n):
+                MA[a, j] += mac * A[c, j]
+    out = D0.copy()
+    for i in range(n):
+        for j in range(n):
+            v = 0.0
+            for a in range(k):
+                v += A[a, i] * MA[a, j]
+            out[i, j] += v
+    return out
+
+
+@jit
+def h(q, dq, A, bb, mu, gg, Dd):
+    """h = C dq + G (+ Dd dq) = A' f (+ Dd dq), see the module docstring."""
+    n = q.shape[0]
+    k = A.shape[0]
+    psi = psi_of(q, A, bb)
+    w = np.zeros(k)
+    for a in range(k):
+        for j in range(n):
+            w[a] += A[a, j] * dq[j]
+    f = np.empty(k)
+    for a in range(k):
+        v = -gg[a] * math.sin(psi[a])
+        for c in range(k):
+            if c != a:
+                v += mu[a, c] * math.sin(psi[a] - psi[c]) * w[c] * w[c]
+        f[a] = v
+    out = np.zeros(n)
+    for i in range(n):
+        v = 0.0
+        for a in range(k):
+            v += A[a, i] * f[a]
+        for j in range(n):
+            v += Dd[i, j] * dq[j]
+        out[i] = v
+    return out
+
+
+@jit
+def positions(q, A, bb, Lam):
+    """Endpoints p_0..p_n, one row each: p_i = sum_j Lambda_ij u(psi_j)."""
+    psi = psi_of(q, A, bb)
+    P = np.zeros((Lam.shape[0], 2))
+    for i in range(Lam.shape[0]):
+        for j in range(Lam.shape[1]):
+            P[i, 0] += Lam[i, j] * math.sin(psi[j])
+            P[i, 1] += Lam[i, j] * math.cos(psi[j])
+    return P
+
 
 
 @jit
@@ -62,17 +239,17 @@ def bezier3(alpha, s):
 
 
 @jit
-def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def control(q, dq, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out):
     """One evaluation of the closed loop (fig. 3.1): returns (ddq, status) and writes
     [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end]."""
     n = q.shape[0]
     m = B.shape[1]
-    Dm = D(q, p)          # noqa: F821  (D, h, positions: the generated code above)
-    hv = h(q, dq, p)      # noqa: F821
+    Dm = D(q, A, bb, mu, D0)
+    hv = h(q, dq, A, bb, mu, gg, Dd)
     rhs = np.empty((n, m + 1))
     rhs[:, :m] = B
     rhs[:, m] = hv
-    X = np.linalg.solve(Dm, rhs)                      # [D^-1 B, D^-1 h]
+    X = gauss_solve(Dm, rhs)                          # [D^-1 B, D^-1 h]
     dth = phase[2] - phase[1]
     theta = phase[0]
     th_dot = 0.0
@@ -85,21 +262,21 @@ def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
     for i in range(m):
         for j in range(n):
             H[i, j] -= d1[i] / dth * c[j]
-    y = H0 @ q - b
-    dy = H @ dq
+    y = matvec(H0, q) - b
+    dy = matvec(H, dq)
     XB = np.ascontiguousarray(X[:, :m])
     Xh = np.ascontiguousarray(X[:, m])
-    A = H @ XB
-    Lf2 = -d2 / (dth * dth) * th_dot * th_dot - H @ Xh
+    A = matmul(H, XB)
+    Lf2 = -d2 / (dth * dth) * th_dot * th_dot - matvec(H, Xh)
     v = np.zeros(m)
     for i in range(m):
         for j in range(m):
             v[i] -= K[i, 2 * j] * y[j] + K[i, 2 * j + 1] * dy[j]
-    cond = np.linalg.cond(A)
+    cond = cond2(A)
     out[4 * m] = cond
     if not (cond < cond_max):
         return np.zeros(n), SINGULAR
-    M = np.linalg.solve(A, v - Lf2)
+    M = gauss_solve(A, (v - Lf2).reshape(m, 1))[:, 0]
     for i in range(m):
         u = M[i]
         if umax[i] > 0.0:
@@ -108,14 +285,15 @@ def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
         out[m + i] = u
         out[2 * m + i] = y[i]
         out[3 * m + i] = dy[i]
-    ddq = XB @ out[m:2 * m].copy() - Xh
+    ddq = matvec(XB, out[m:2 * m].copy()) - Xh
     return ddq, RUNNING
 
 
 @jit
-def flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out):
     n = x.shape[0] // 2
-    ddq, st = control(x[:n].copy(), x[n:].copy(), p, B, H0, alpha, c, phase, K, umax, cond_max, out)
+    ddq, st = control(x[:n].copy(), x[n:].copy(), A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax,
+                      cond_max, out)
     dx = np.empty(2 * n)
     dx[:n] = x[n:]
     dx[n:] = ddq
@@ -123,11 +301,11 @@ def flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
 
 
 @jit
-def rk4_step(x, dt, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
-    k1, s1 = flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out)
-    k2, s2 = flow(x + 0.5 * dt * k1, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k3, s3 = flow(x + 0.5 * dt * k2, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k4, s4 = flow(x + dt * k3, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
+def rk4_step(x, dt, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
+    k1, s1 = flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out)
+    k2, s2 = flow(x + 0.5 * dt * k1, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
+    k3, s3 = flow(x + 0.5 * dt * k2, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
+    k4, s4 = flow(x + dt * k3, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
     st = max(max(s1, s2), max(s3, s4))
     if st != RUNNING and s1 == RUNNING:
         out[out.shape[0] - 1] = tmp[tmp.shape[0] - 1]     # report the failing stage's cond
@@ -135,9 +313,9 @@ def rk4_step(x, dt, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
 
 
 @jit
-def foot_state(x, p, sw):
+def foot_state(x, A, bb, Lam, sw):
     n = x.shape[0] // 2
-    P = positions(x[:n], p)   # noqa: F821
+    P = positions(x[:n], A, bb, Lam)
     return P[sw, 0], P[sw, 1], P
 
 
@@ -157,7 +335,7 @@ def check_fall(P, sw, hip, fall_height, tol, x_dead):
 
 
 @jit
-def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
+def rk4_phase(x0, Ts, t_max, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max,
               sw, hip, x_dead, fall_height, tol, contact, dq_max, T, X, CO):
     """Integrate one swing phase with fixed-step RK4 from t = 0.
 
@@ -174,11 +352,11 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
     x = x0.copy()
     t = 0.0
     k = 0
-    xs, ys, P = foot_state(x, p, sw)
+    xs, ys, P = foot_state(x, A, bb, Lam, sw)
     kmax = T.shape[0]
     while True:
         out = CO[k]
-        x_new, st = rk4_step(x, Ts, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp)
+        x_new, st = rk4_step(x, Ts, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp)
         T[k] = t
         X[k] = x
         k += 1
@@ -193,19 +371,19 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
                 ok = False
         if not ok:
             return k, DIVERGED, t, x, -1
-        xs_n, ys_n, P = foot_state(x_new, p, sw)
+        xs_n, ys_n, P = foot_state(x_new, A, bb, Lam, sw)
         if k == 1 and contact and ys <= 0.0 and xs > x_dead:
             return k, IMPACT, 0.0, x, -1               # (2.75): already in contact
         if (ys > 0.0 or contact) and ys_n <= 0.0 and xs_n > x_dead:
             lo, hi = 0.0, Ts
             for _ in range(40):                        # bisection on the step size
                 mid = 0.5 * (lo + hi)
-                xm, _ = rk4_step(x, mid, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
-                if foot_state(xm, p, sw)[1] > 0.0:
+                xm, _ = rk4_step(x, mid, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+                if foot_state(xm, A, bb, Lam, sw)[1] > 0.0:
                     lo = mid
                 else:
                     hi = mid
-            xe, _ = rk4_step(x, hi, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+            xe, _ = rk4_step(x, hi, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
             return k, IMPACT, t + hi, xe, -1
         x = x_new
         t += Ts

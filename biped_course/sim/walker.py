@@ -22,7 +22,8 @@ from ..control.controller import Controller
 from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
 from ..model.numeric import as_state
 from .hybrid import HybridSystem, Phase, check_method, jacobian, rk4_step
-from .kernel import STATUS, kernel
+from . import kernel_template
+from .kernel import STATUS, kernel, model_arrays, ready_kernel
 from .outcomes import Outcome, StopReason
 
 
@@ -329,7 +330,7 @@ class Walker:
         self.impact_rule = impact_rule
         self.speed_limit = _positive(speed_limit, "speed_limit")
         self.name = name
-        self._kernel = None
+        self._kernel, self._checked = None, False
         try:
             self._form = outputs.kernel_form()
         except NotImplementedError:      # a family the kernel cannot evaluate
@@ -360,38 +361,35 @@ class Walker:
     # -- compiled pieces ------------------------------------------------------
     @property
     def compiled(self):
-        """Whether the walker runs the compiled kernel (its outputs have a
-        :meth:`~biped_course.control.outputs.OutputFamily.kernel_form`)."""
-        return self._form is not None
+        """Whether walks run the compiled kernel now: the outputs have a
+        :meth:`~biped_course.control.outputs.OutputFamily.kernel_form` and the kernel
+        is compiled (:func:`~biped_course.sim.kernel.ready_kernel`)."""
+        return self.engine is not None
+
+    @property
+    def engine(self):
+        """The compiled kernel this walker runs, or None for the numpy closed loop
+        (outputs without a kernel form, or the kernel still compiling)."""
+        if self._kernel is None and self._form is not None and not self._checked:
+            self._kernel = ready_kernel()
+            self._checked = True
+        return self._kernel
 
     @property
     def kern(self):
-        if self._kernel is None:
-            if self._form is None:
-                raise SimulationError(f"outputs {type(self.outputs).__name__} have no "
-                                      "kernel form: the walker runs the Python controller")
-            self._kernel = kernel(self.model)
-        return self._kernel
+        """The kernel module itself (compiled on first call if it is not yet)."""
+        return kernel()
 
     def _args(self):
         if getattr(self, "_args_cache", None) is None:
-            o, m, f = self.outputs, self.model, self._form
+            o, f = self.outputs, self._form
             umax = np.zeros(o.m) if self.u_max is None else \
                 np.broadcast_to(np.asarray(self.u_max, float), (o.m,)).astype(float)
-            self._args_cache = (np.asarray(m.p, float), np.ascontiguousarray(m.B, float),
+            self._args_cache = (*model_arrays(self.model),
+                                np.ascontiguousarray(self.model.B, float),
                                 f.H0, f.alpha, f.c, f.phase, np.ascontiguousarray(self.K),
                                 umax, self.cond_max)
         return self._args_cache
-
-    def _controller_out(self, t, x, out):
-        """The Python controller's flow, writing [M, u, y, dy, cond] into ``out``."""
-        n, m = self.model.dof, self.outputs.m
-        q, dq = x[:n], x[n:]
-        y, dy, A, _ = self.controller.lie(q, dq)
-        out[4 * m] = np.linalg.cond(A)
-        M, u, y, dy = self.controller.torques(q, dq, t)
-        out[:4 * m] = np.r_[M, u, y, dy]
-        return np.concatenate([dq, self.model.accel(q, dq, u)])
 
     def flow(self, t, x, out=None):
         """dx/dt of the controlled swing phase.
@@ -399,11 +397,11 @@ class Walker:
         Parameters
         ----------
         t : float
-            Time [s].
-        x : ndarray, shape (2n,)
-            State [q; dq] ([rad], [rad/s]).
+            Time [s] (for messages).
+        x : array_like, shape (2n,)
+            State [q; dq].
         out : ndarray, shape (4m + 1,), optional
-            Filled with [M, u, y, dy, cond] at this state.
+            Filled with [M, u, y, dy, cond].
 
         Returns
         -------
@@ -413,13 +411,14 @@ class Walker:
         Raises
         ------
         SingularDecouplingError
-            Where the decoupling matrix is singular.
+            Where L_g L_f h is singular.
         """
         out = np.empty(4 * self.outputs.m + 1) if out is None else out
         x = np.asarray(x, float)
-        if self._form is None:
-            return self._controller_out(t, x, out)
-        dx, st = self.kern.flow(x, *self._args(), out)
+        eng = self.engine
+        if eng is None:
+            return self.controller.flow(t, x, out)
+        dx, st = eng.flow(x, *self._args(), out)
         if st == 4:
             n = self.model.dof
             raise SingularDecouplingError(x[:n], x[n:], out[-1], t)
@@ -539,12 +538,12 @@ class Walker:
         x0 = np.asarray(x0, float)
         m = self.outputs.m
         sw, hip = self.model.swing_foot_index, self.model.hip
-        if check_method(method).lower() == "rk4" and self._form is not None:
+        if check_method(method).lower() == "rk4" and self.engine is not None:
             N = int(np.ceil(tstep / Ts)) + 3
             T = np.empty(N)
             X = np.empty((N, len(x0)))
             CO = np.empty((N, 4 * m + 1))
-            k, st, te, xe, pt = self.kern.rk4_phase(
+            k, st, te, xe, pt = self.engine.rk4_phase(
                 x0, Ts, tstep, *self._args(), sw, hip, self.x_dead, self.fall_height,
                 self.ground_tol, self.impact_rule == "contact", self.speed_limit, T, X, CO)
             return Phase(T[:k].copy(), X[:k].copy(), STATUS[int(st)], float(te),
@@ -556,18 +555,20 @@ class Walker:
             ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0),
                        np.r_[exc.q, exc.dq], {"error": exc})
         pt = self._fall_point(ph.x_event) if ph.status == "fall" else -1
-        return ph, self._controller_samples(ph.x), pt
+        CO = ph.info.get("out")
+        return ph, (CO if CO is not None and len(CO) == len(ph.t) else
+                    self._controller_samples(ph.x)), pt
 
     def _fall_point(self, x):
-        """-1 when standing, else the index of the point that fell (the kernel's rule;
-        the Python copy of it below serves walkers without a kernel)."""
+        """-1 when standing, else the index of the point that fell (the kernel's
+        rule, run compiled or as plain Python)."""
         P = self.model.kin.positions(x[:self.model.dof], self.model.p)
         args = (P, self.model.swing_foot_index, self.model.hip, self.fall_height,
                 self.ground_tol, self.x_dead)
-        if self._form is not None:
-            return int(self.kern.check_fall(*args))
-        from . import kernel_template
-        return int(kernel_template.check_fall(*args))
+        if self.engine is not None:
+            return int(self.engine.check_fall(*args))
+        fn = getattr(kernel_template.check_fall, "py_func", kernel_template.check_fall)
+        return int(fn(*args))
 
     def hybrid_system(self):
         """This walker as a :class:`WalkerSystem` (a HybridSystem).
@@ -654,6 +655,7 @@ class Walker:
         rtol, atol = _positive(rtol, "rtol"), _positive(atol, "atol")
         check_method(method)
         self._check_memory(steps, Ts, tstep, Tsim, keep_every)
+        self._checked = False                 # the kernel may have finished compiling
         if start is not None:
             x = start.x_final.copy()
             t0, x_st, k0 = start.t_final, start.stance_x_final, len(start.steps)
@@ -806,7 +808,8 @@ class WalkerSystem(HybridSystem):
 
         super().__init__(w.flow, guard, w.reset, accept=accept, check=check,
                          step_length=step_length, t_max=2.0, method="rk4", Ts=1e-3,
-                         name=w.name or "the walker", dim=2 * n)
+                         name=w.name or "the walker", dim=2 * n, flow_out=w.flow,
+                         out_size=4 * w.outputs.m + 1)
 
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
         """Integrate one swing phase, with the compiled kernel for RK4.
@@ -837,7 +840,7 @@ class WalkerSystem(HybridSystem):
             For an unknown method.
         """
         method = check_method(method or "rk4")
-        if method.lower() == "rk4" and self.walker.compiled:
+        if method.lower() == "rk4" and self.walker.engine is not None:
             ph, _, _ = self.walker.phase(x0, Ts or 1e-3, t_max or 2.0, "rk4")
             ph.t = ph.t + t0
             ph.t_event += t0
