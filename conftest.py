@@ -8,6 +8,9 @@ import os
 import tempfile
 
 os.environ.setdefault("BIPED_COURSE_FAST", "1")
+# the compiled kernel is compiled in the foreground (once, shared through the cache), so
+# every test takes the same path; the background compile is tested on its own
+os.environ.setdefault("BIPED_COURSE_KERNEL", "wait")
 os.environ.setdefault("BIPED_COURSE_CACHE", tempfile.mkdtemp(prefix="biped_course_test_"))
 
 NBMAKE_TIMEOUT = 120

@@ -36,6 +36,7 @@ _LAZY = {
     "shape2rel": ("model.kinematics", "shape2rel"),
     "preset": ("model.presets", "preset"),
     "PRESETS": ("model.presets", "PRESETS"),
+    "FastModel": ("sim.kernel", "FastModel"),
     "poincare": ("sim.poincare", None),
     "widgets": ("course.widgets", None),
 }

@@ -11,6 +11,9 @@ import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
+
+import numpy as np
 
 
 def _best(fn, repeat=3, number=1):
@@ -22,6 +25,14 @@ def _best(fn, repeat=3, number=1):
             fn()
         best = min(best, (time.perf_counter() - t0) / number)
     return best
+
+
+def _compiled():
+    """Make sure the walker's kernel is compiled: warm figures measure the compiled
+    kernel, not the numpy closed loop that runs while it compiles."""
+    from .sim.kernel import compile_now, is_ready
+    if not is_ready():
+        compile_now()
 
 
 def _entry(name, seconds, baseline, baseline_seconds, note=""):
@@ -271,6 +282,7 @@ def naive_walk(walker, steps, q0, dq0, Ts=1e-3, tstep=2.0):
 
 def _walk_pair(name, steps=10):
     from .gait import build
+    _compiled()
     w = build(name)
     q0, dq0 = w.gait["q0"], w.gait["dq0"]
     w.walk(2, q0, dq0)                     # compile / warm the kernel
@@ -357,12 +369,202 @@ def bench_rk4_dof3(steps=10):
         x = np.concatenate([q0, dq0])
         for _ in range(steps):
             k, st, te, xe, pt = w.kern.rk4_phase(x, 1e-3, 2.0, *args, sw, hip, w.x_dead,
-                                                 w.fall_height, w.ground_tol, False, T, X, CO)
+                                                 w.fall_height, w.ground_tol, False,
+                                                 w.speed_limit, T, X, CO)
             x = w.reset(xe)
     base = _best(kernel_only, repeat=3)
     backend = "numba" if getattr(w.kern, "COMPILED", False) else "pure Python (no numba)"
     return _entry("rk4_dof3", ours, "the compiled loop", base,
-                  f"kernel backend: {backend}; {kernel_template.__name__} compiled per model")
+                  f"kernel backend: {backend}; {kernel_template.__name__}, one kernel for "
+                  "every model")
 
 
 BENCHMARKS += [bench_walk10_dof3, bench_walk10_dof5, bench_rk4_dof3]
+
+
+# ---------------------------------------------------------------------------
+# cold start: a fresh process and an empty cache
+# ---------------------------------------------------------------------------
+def _cold_walk(dof):
+    """Wall time of ``python -m biped_course walk --dof N --steps 10`` in a fresh
+    process with an empty cache (default kernel mode: the first walk runs the numpy
+    closed loop while the kernel compiles in the background); waits for that
+    background compile to finish, so it does not load the next measurement."""
+    with tempfile.TemporaryDirectory() as d:
+        env = {**os.environ, "BIPED_COURSE_CACHE": d, "BIPED_COURSE_KERNEL": "auto"}
+        env.pop("BIPED_COURSE_NO_NUMBA", None)
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-m", "biped_course", "walk", "--dof", str(dof),
+                        "--steps", "10", "--json"], env=env, check=True,
+                       capture_output=True)
+        cold = time.perf_counter() - t
+        kernels = Path(d) / "kernels"
+        for _ in range(600):                         # the background compile, at most 5 min
+            if list(kernels.glob("*.ready")) or not list(kernels.glob("*.lock")):
+                break
+            time.sleep(0.5)
+    return cold
+
+
+def bench_cold_walk10_dof3():
+    """The first 10-step walk of walk3 on a fresh machine, against the warm one.
+
+    Ours: a fresh process with an empty cache, imports, derivation and code generation
+    included (:func:`_cold_walk`); baseline: the warm 10-step walk (best of three).
+
+    Returns
+    -------
+    dict
+        The benchmark entry (see :func:`bench_walk10_dof3`).
+    """
+    from .gait import build
+    cold = _cold_walk(3)
+    _compiled()
+    w = build("walk3")
+    w.walk(2, w.gait["q0"], w.gait["dq0"])
+    warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
+    return _entry("cold_walk10_dof3", cold, "warm walk10_dof3", warm,
+                  "fresh process, empty cache: imports, derive, codegen and the numpy "
+                  "closed loop while the kernel compiles in the background")
+
+
+def bench_cold_walk10_dof5():
+    """The first 10-step walk of rabbit5 on a fresh machine, against the warm one.
+
+    Returns
+    -------
+    dict
+        The benchmark entry (see :func:`bench_cold_walk10_dof3`).
+    """
+    from .gait import build
+    cold = _cold_walk(5)
+    _compiled()
+    w = build("rabbit5")
+    w.walk(2, w.gait["q0"], w.gait["dq0"])
+    warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
+    return _entry("cold_walk10_dof5", cold, "warm walk10_dof5", warm,
+                  "fresh process, empty cache (see cold_walk10_dof3)")
+
+
+BENCHMARKS += [bench_cold_walk10_dof3, bench_cold_walk10_dof5]
+
+
+# ---------------------------------------------------------------------------
+# the Python API against Pinocchio
+# ---------------------------------------------------------------------------
+def rabbit_pinocchio(params):
+    """RABBIT as a Pinocchio model: the relative DH chain as a tree of revolute joints.
+
+    Joint i turns link i about z; the stance shin starts at the stance foot, the stance
+    thigh at the knee, the swing thigh and the torso at the hip, the swing shin at the
+    swing knee; each link's centre of mass lies on its axis at c_i from its hip-side
+    joint, with J_i about it; gravity is -g along y.  Its q and dq are those of
+    ``numeric_model(5, coords="relative")``.
+
+    Parameters
+    ----------
+    params : dict
+        RABBIT's parameters (l_i, m_i, J_i, c_i, g).
+
+    Returns
+    -------
+    pinocchio.Model
+    """
+    import pinocchio as pin
+    model = pin.Model()
+    model.gravity.linear = np.array([0.0, -params["g"], 0.0])
+
+    def add(parent, offset, i, lever):
+        jid = model.addJoint(parent, pin.JointModelRZ(),
+                             pin.SE3(np.eye(3), np.array([offset, 0.0, 0.0])), f"q{i}")
+        model.appendBodyToJoint(jid, pin.Inertia(params[f"m{i}"], np.array([lever, 0.0, 0.0]),
+                                                 np.diag([0.0, 0.0, params[f"J{i}"]])),
+                                pin.SE3.Identity())
+        return jid
+    P = params
+    j1 = add(0, 0.0, 1, P["l1"] - P["c1"])
+    j2 = add(j1, P["l1"], 2, P["l2"] - P["c2"])
+    j3 = add(j2, P["l2"], 3, P["c3"])
+    add(j3, P["l3"], 4, P["c4"])
+    add(j2, P["l2"], 5, P["c5"])
+    return model
+
+
+def _api_pair(name, ours, pin_fn, fallback):
+    try:
+        import pinocchio  # noqa: F401
+    except ImportError:
+        return _entry(name, _best(ours, repeat=7, number=20000), "validated NumericModel (no Pinocchio)",
+                      _best(fallback, repeat=7, number=20000), "Pinocchio is not installed")
+    return _entry(name, _best(ours, repeat=7, number=20000), "Pinocchio", _best(pin_fn, repeat=7, number=20000),
+                  "per call; ours: FastModel (compiled kernel), Pinocchio: the same robot "
+                  "in relative coordinates")
+
+
+def _api_setup():
+    from .model.loader import numeric_model
+    from .sim.kernel import FastModel
+    _compiled()
+    num = numeric_model(5)
+    fast = FastModel(num)
+    rng = np.random.default_rng(0)
+    q, dq, u = rng.normal(size=5), rng.normal(size=5), rng.normal(size=4)
+    for f in (lambda: fast.D(q), lambda: fast.h(q, dq), lambda: fast.accel(q, dq, u),
+              lambda: fast.energy(q, dq)):
+        f()
+    try:
+        import pinocchio as pin
+        rel = numeric_model(5, coords="relative")
+        pm = rabbit_pinocchio(rel.params)
+        pd = pm.createData()
+    except ImportError:
+        pin = pm = pd = None
+    return num, fast, q, dq, u, pin, pm, pd
+
+
+def bench_api_dh_dof5():
+    """D(q) and h(q, dq) of RABBIT from Python: ``FastModel`` against Pinocchio's
+    ``crba`` + ``nonLinearEffects`` (or the validated NumericModel without Pinocchio).
+
+    Returns
+    -------
+    dict
+        The benchmark entry, seconds per call of both together.
+    """
+    num, fast, q, dq, u, pin, pm, pd = _api_setup()
+    return _api_pair("api_dh_dof5", lambda: (fast.D(q), fast.h(q, dq)),
+                     lambda: (pin.crba(pm, pd, q), pin.nonLinearEffects(pm, pd, q, dq)),
+                     lambda: (num.D(q), num.h(q, dq)))
+
+
+def bench_api_accel_dof5():
+    """Forward dynamics of RABBIT: ``FastModel.accel`` against Pinocchio's ``aba``.
+
+    Returns
+    -------
+    dict
+        The benchmark entry, seconds per call.
+    """
+    num, fast, q, dq, u, pin, pm, pd = _api_setup()
+    tau = np.r_[0.0, u]                    # relative coordinates: q1 (the ankle) is free
+    return _api_pair("api_accel_dof5", lambda: fast.accel(q, dq, u),
+                     lambda: pin.aba(pm, pd, q, dq, tau), lambda: num.accel(q, dq, u))
+
+
+def bench_api_energy_dof5():
+    """Total energy of RABBIT: ``FastModel.energy`` against Pinocchio's
+    ``computeKineticEnergy`` + ``computePotentialEnergy``.
+
+    Returns
+    -------
+    dict
+        The benchmark entry, seconds per call.
+    """
+    num, fast, q, dq, u, pin, pm, pd = _api_setup()
+    return _api_pair("api_energy_dof5", lambda: fast.energy(q, dq),
+                     lambda: (pin.computeKineticEnergy(pm, pd, q, dq),
+                              pin.computePotentialEnergy(pm, pd, q)),
+                     lambda: num.energy(q, dq))
+
+
+BENCHMARKS += [bench_api_dh_dof5, bench_api_accel_dof5, bench_api_energy_dof5]

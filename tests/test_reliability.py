@@ -97,7 +97,7 @@ def test_a_damaged_generated_module_is_regenerated(cache_copy, reference, damage
 
 def test_a_damaged_kernel_and_pickle_are_regenerated(cache_copy, reference):
     root, folder = cache_copy
-    kern = next(folder.glob("kernel_*.py"))
+    kern = next((root / "kernels").glob("kernel_*.py"))
     kern.write_text("def flow(:\n")
     (folder / "symbolic.pkl").write_bytes(b"\x80\x04 not a pickle")
     res, err = probe(root)
@@ -116,7 +116,7 @@ def test_a_broken_numba_cache_is_recompiled(cache_copy, which):
     small check_fall keeps the recompilation short; every kernel function goes through
     the same first-call guard.)"""
     root, folder = cache_copy
-    files = sorted((folder / "__pycache__").glob(f"kernel_*.check_fall-*.{which}"))
+    files = sorted((root / "kernels" / "__pycache__").glob(f"kernel_*.check_fall-*.{which}"))
     assert files, "the copied cache has no compiled check_fall"
     for f in files:
         f.write_bytes(f.read_bytes()[:40])

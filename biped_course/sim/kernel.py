@@ -164,6 +164,15 @@ def compile_now():
     k.D(x[:n], A, arrays[1], arrays[2], arrays[3])
     k.h(x[:n], x[n:], A, arrays[1], arrays[2], arrays[4], arrays[6])
     k.positions(x[:n], A, arrays[1], arrays[5])
+    k.accel(x[:n], x[n:], np.zeros(m), A, arrays[1], arrays[2], arrays[3], arrays[4],
+            arrays[6], ctrl[0])
+    k.energy(x[:n], x[n:], A, arrays[1], arrays[2], arrays[3], arrays[4])
+    P = np.ascontiguousarray(np.column_stack([A, arrays[2], arrays[3], arrays[6], arrays[1],
+                                              arrays[4]]))
+    k.api_D(x[:n], P)
+    k.api_h(x[:n], x[n:], P)
+    k.api_accel(x[:n], x[n:], np.zeros(m), P, ctrl[0])
+    k.api_energy(x[:n], x[n:], P)
     _, _, ready, lock = _paths()
     codegen.write_atomic(ready, f"{time.perf_counter() - t0:.1f} s\n")
     lock.unlink(missing_ok=True)
@@ -245,3 +254,104 @@ class SafeKernel:
                                CacheWarning, filename=str(self._path), lineno=0)
         sys.modules.pop(self._name, None)
         self._module = codegen.load_module(self._path, self._name)
+
+
+class FastModel:
+    """The equations of motion of one model with no checks, for loops over many states.
+
+    The same D, h, accel and energy as a
+    :class:`~biped_course.model.numeric.NumericModel`, evaluated by the compiled kernel
+    from the planar structure (a few microseconds each) once it is compiled, and by the
+    generated numpy code before.  Arguments must be float64 numpy vectors of the right
+    length: nothing is checked, so check once with the model's validated methods, then
+    loop here.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The model (its parameters are read once).
+    """
+
+    def __init__(self, model):
+        self.model = model
+        self._arrays = model_arrays(model)
+        self._B = np.ascontiguousarray(model.B, float)
+        self._bind()
+
+    def _bind(self):
+        """Point D, h, accel, energy at the compiled kernel when it is ready."""
+        if not (is_ready() and mode() != "python"):
+            return
+        k = kernel()
+        A, bb, mu, D0, gg, _, Dd = self._arrays
+        P = np.ascontiguousarray(np.column_stack([A, mu, D0, Dd, bb, gg]))
+        B = self._B
+        kD, kh, ka, ke = k.api_D, k.api_h, k.api_accel, k.api_energy
+        self.D = lambda q: kD(q, P)
+        self.h = lambda q, dq: kh(q, dq, P)
+        self.accel = lambda q, dq, u: ka(q, dq, u, P, B)
+        self.energy = lambda q, dq: ke(q, dq, P)
+
+    def D(self, q):
+        """Mass matrix D(q) (2.30).
+
+        Parameters
+        ----------
+        q : ndarray, shape (n,)
+            Joint coordinates [rad].
+
+        Returns
+        -------
+        ndarray, shape (n, n)
+        """
+        self._bind()
+        return self.model.dyn.D(list(q), self.model.p)
+
+    def h(self, q, dq):
+        """h(q, dq) = C dq + G (+ the damping term) (2.27).
+
+        Parameters
+        ----------
+        q, dq : ndarray, shape (n,)
+            Joint coordinates [rad] and velocities [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        self._bind()
+        return self.model.dyn.h(list(q), list(dq), self.model.p)
+
+    def accel(self, q, dq, u):
+        """qdd = D^-1 (B u - h) (2.50).
+
+        Parameters
+        ----------
+        q, dq : ndarray, shape (n,)
+            Joint coordinates [rad] and velocities [rad/s].
+        u : ndarray, shape (m,)
+            Input torques [N m].
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        self._bind()
+        return np.linalg.solve(self.model.dyn.D(list(q), self.model.p),
+                               self._B @ u - self.model.dyn.h(list(q), list(dq), self.model.p))
+
+    def energy(self, q, dq):
+        """Total energy Ek + Ep [J] (2.3)-(2.6).
+
+        Parameters
+        ----------
+        q, dq : ndarray, shape (n,)
+            Joint coordinates [rad] and velocities [rad/s].
+
+        Returns
+        -------
+        float
+        """
+        self._bind()
+        Ek, Ep = self.model.dyn.energy(list(q), list(dq), self.model.p)
+        return Ek + Ep

@@ -193,6 +193,58 @@ def h(q, dq, A, bb, mu, gg, Dd):
 
 
 @jit
+def accel(q, dq, u, A, bb, mu, D0, gg, Dd, B):
+    """qdd = D^-1 (B u - h) (2.50)."""
+    n = q.shape[0]
+    rhs = matvec(B, u) - h(q, dq, A, bb, mu, gg, Dd)
+    return gauss_solve(D(q, A, bb, mu, D0), rhs.reshape(n, 1))[:, 0]
+
+
+@jit
+def energy(q, dq, A, bb, mu, D0, gg):
+    """(Ek, Ep): Ek = 1/2 dq' D dq, Ep = g sum_j gamma_j cos(psi_j) (2.3)-(2.6)."""
+    Dm = D(q, A, bb, mu, D0)
+    Ek = 0.0
+    for i in range(q.shape[0]):
+        for j in range(q.shape[0]):
+            Ek += 0.5 * dq[i] * Dm[i, j] * dq[j]
+    psi = psi_of(q, A, bb)
+    Ep = 0.0
+    for a in range(psi.shape[0]):
+        Ep += gg[a] * math.cos(psi[a])
+    return Ek, Ep
+
+
+# -- the Python API's fast path: one packed array per model, P = [A, mu, D0, Dd, b, g gamma]
+# (n x 4n + 2), so a call from Python unboxes two or three arrays instead of seven --------
+@jit
+def api_D(q, P):
+    n = q.shape[0]
+    return D(q, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n])
+
+
+@jit
+def api_h(q, dq, P):
+    n = q.shape[0]
+    return h(q, dq, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 4 * n + 1], P[:, 3 * n:4 * n])
+
+
+@jit
+def api_accel(q, dq, u, P, B):
+    n = q.shape[0]
+    return accel(q, dq, u, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n],
+                 P[:, 4 * n + 1], P[:, 3 * n:4 * n], B)
+
+
+@jit
+def api_energy(q, dq, P):
+    n = q.shape[0]
+    Ek, Ep = energy(q, dq, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n],
+                    P[:, 4 * n + 1])
+    return Ek + Ep
+
+
+@jit
 def positions(q, A, bb, Lam):
     """Endpoints p_0..p_n, one row each: p_i = sum_j Lambda_ij u(psi_j)."""
     psi = psi_of(q, A, bb)
