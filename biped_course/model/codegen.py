@@ -42,7 +42,7 @@ def _printer():
     return PythonCodePrinter({"fully_qualified_modules": False, "standard": "python3"})
 
 
-def function_source(name, args, outputs, doc="", cse=True):
+def function_source(name, args, outputs, doc="", cse=True, addend=None):
     """Write the source of ``def name(*args)`` returning numpy arrays.
 
     Parameters
@@ -59,6 +59,11 @@ def function_source(name, args, outputs, doc="", cse=True):
     cse : bool, optional
         Eliminate common subexpressions; ``cse=False`` writes every expression in
         full (the baseline the benchmark compares against).
+    addend : list of sympy.Expr, optional
+        One expression per output entry (all outputs flattened), added to the entry
+        *after* the common-subexpression elimination and left out of it: the entries
+        are computed exactly as without it, then ``+ addend`` (so a zero addend
+        reproduces them bit for bit).
 
     Returns
     -------
@@ -75,7 +80,10 @@ def function_source(name, args, outputs, doc="", cse=True):
     lines = [f"def {name}({', '.join(a for a, _ in args)}):"]
     if doc:
         lines.append(f'    """{doc}"""')
-    used = set().union(*(e.free_symbols for e in flat)) if flat else set()
+    extra = [sp.sympify(e) for e in addend] if addend is not None else None
+    if extra is not None and len(extra) != len(flat):
+        raise ValueError(f"addend has {len(extra)} entries for {len(flat)} outputs")
+    used = set().union(*(e.free_symbols for e in flat + (extra or []))) if flat else set()
     for a, syms in args:
         if not syms:
             continue
@@ -87,6 +95,9 @@ def function_source(name, args, outputs, doc="", cse=True):
     pos = 0
     for shape, exprs in outputs:
         vals = [pr.doprint(e) if e != 0 else "0.0" for e in red[pos:pos + len(exprs)]]
+        if extra is not None:
+            vals = [f"({v}) + ({pr.doprint(a)})" if a != 0 else v
+                    for v, a in zip(vals, extra[pos:pos + len(exprs)])]
         pos += len(exprs)
         if len(shape) == 0:
             rets.append(vals[0])
@@ -172,7 +183,7 @@ def source_hash():
     return h.hexdigest()[:12]
 
 
-def model_key(dof, coords, convention):
+def model_key(dof, coords, convention, losses=False):
     """Name the cache folder of one model.
 
     Parameters
@@ -183,13 +194,16 @@ def model_key(dof, coords, convention):
         Coordinates of the model.
     convention : {"physical", "thesis"}
         Model convention.
+    losses : bool, optional
+        The model with joint damping (a model of its own).
 
     Returns
     -------
     str
-        ``"dof{dof}_{coords}_{convention}"``.
+        ``"dof{dof}_{coords}_{convention}"``, with ``"_losses"`` appended for the
+        model with joint damping.
     """
-    return f"dof{dof}_{coords}_{convention}"
+    return f"dof{dof}_{coords}_{convention}" + ("_losses" if losses else "")
 
 
 _ROOTS = {}

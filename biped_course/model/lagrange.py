@@ -270,6 +270,118 @@ def actuation(ch, convention):
     return sp.Matrix(cols).T
 
 
+def joint_neighbours(ch):
+    """The motor joints of a chain: each as (link, its hip-side neighbour).
+
+    One joint between every two adjacent links, in the order of the physical
+    convention's B columns (:func:`actuation`): a thigh against the torso (or, without
+    a torso, the swing thigh against the stance thigh), a shin segment against the
+    segment on its hip side.  The stance foot's contact point is no joint: the point
+    foot is a free pivot.
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+
+    Returns
+    -------
+    list of (int, int)
+        ``(i, nb)``: link ``i`` turns against link ``nb`` (1-based link indices); the
+        joint angle is psi_i - psi_nb.
+    """
+    n, k = ch.dof, ch.k
+    out = []
+    for lk in ch.links:
+        if lk.role == "torso":
+            continue
+        i = lk.index
+        if i == k:                           # stance thigh (hip side)
+            if not ch.torso:
+                continue                     # the hip joint is counted on the swing thigh
+            nb = n
+        elif i == k + 1:                     # swing thigh
+            nb = n if ch.torso else k
+        elif i < k:                          # stance shin segments: neighbour towards hip
+            nb = i + 1
+        else:                                # swing shin segments
+            nb = i - 1
+        out.append((i, nb))
+    return out
+
+
+def joint_rate_matrix(ch):
+    """S with qd_j = S qd: the relative joint rates, the ones the motors turn.
+
+    With the link orientations psi = A q + b of the chain, joint j between link i and
+    its hip-side neighbour nb turns at dpsi_i/dt - dpsi_nb/dt, so row j of S is
+    A[i] - A[nb] (:func:`joint_neighbours`).  S is constant; in the physical
+    convention B = S' (2.32).
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+
+    Returns
+    -------
+    sympy.Matrix, shape (n_joints, n)
+        Integer entries; n_joints = n - 1.
+    """
+    A = sp.Matrix([lk.psi for lk in ch.links]).jacobian(ch.q)
+    return sp.Matrix([list(A[i - 1, :] - A[nb - 1, :]) for i, nb in joint_neighbours(ch)])
+
+
+def damping_symbols(ch):
+    """The joint damping coefficients b_1.. [N m s/rad], one per joint.
+
+    Numbered in the order of :func:`joint_neighbours` (the physical convention's
+    inputs, the columns of B).
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+
+    Returns
+    -------
+    dict
+        ``"b1"``.. -> non-negative ``sympy.Symbol``.
+    """
+    return {f"b{j}": sp.Symbol(f"b{j}", nonnegative=True)
+            for j in range(1, len(joint_neighbours(ch)) + 1)}
+
+
+def dissipation(ch, dq, bsyms):
+    """Rayleigh dissipation R = 1/2 qd_j' diag(b) qd_j and its gradient dR/dqd.
+
+    qd_j = S qd are the relative joint rates (:func:`joint_rate_matrix`), so
+    dR/dqd = S' diag(b) S qd: the joint torques -b_j qd_j mapped to generalized forces
+    by virtual work.  The stance foot's contact is no joint and has no damping.
+
+    Parameters
+    ----------
+    ch : Chain
+        The walker's skeleton (:func:`kinematics.chain`).
+    dq : sympy.Matrix
+        Velocities.
+    bsyms : dict
+        Damping symbols, from :func:`damping_symbols`.
+
+    Returns
+    -------
+    dict
+        ``S`` (joint-rate matrix), ``Bd`` = S' diag(b) S (the damping matrix),
+        ``R`` (a scalar) and ``dR`` = Bd qd (a column).
+    """
+    S = joint_rate_matrix(ch)
+    bd = sp.diag(*bsyms.values())
+    Bd = S.T * bd * S
+    w = S * dq
+    R = sp.Add(*[b * wj ** 2 for b, wj in zip(bsyms.values(), w)]) / 2
+    return dict(S=S, Bd=Bd, R=R, dR=Bd * dq)
+
+
 def planar_structure(ch, coms, syms, convention):
     """The structure every planar chain shares, used for fast numeric code.
 
@@ -374,8 +486,13 @@ def fast_h(st, q, dq, g):
     return A.T * f
 
 
-def swing_model(dof, coords="shape", convention="physical"):
+def swing_model(dof, coords="shape", convention="physical", losses=False):
     """All the swing-phase quantities as a dict of sympy objects (2.27)-(2.49).
+
+    With ``losses`` the model carries joint damping: a Rayleigh dissipation
+    R = 1/2 qd_j' diag(b) qd_j over the relative joint rates qd_j = S qd (hips and
+    knees; the point foot is a free pivot), and the swing model becomes
+    D qdd + C qd + G + dR/dqd = B u (:func:`dissipation`).
 
     Parameters
     ----------
@@ -385,13 +502,17 @@ def swing_model(dof, coords="shape", convention="physical"):
         Coordinate system.
     convention : {"physical", "thesis"}
         Model convention.
+    losses : bool, optional
+        Add joint damping: parameters b1.. after the others, and ``S``, ``Bd``,
+        ``R``, ``dR`` (:func:`dissipation`); ``h_fast`` stays the lossless A' f.
 
     Returns
     -------
     dict
         ``chain``, ``q``, ``dq``, ``params``, ``link_symbols``, ``p`` (points),
         ``pg`` (centres of mass), ``com_terms``, ``D``, ``C``, ``G``, ``B``, ``Ek``,
-        ``Ep``, ``structure`` and the fast forms ``D_fast``, ``h_fast``.
+        ``Ep``, ``structure``, the fast forms ``D_fast``, ``h_fast``, and ``S``
+        (joint-rate matrix); with losses also ``Bd``, ``R``, ``dR``.
 
     Raises
     ------
@@ -414,9 +535,15 @@ def swing_model(dof, coords="shape", convention="physical"):
     Ek = sp.expand((dq.T * D * dq)[0, 0] / 2)
     B = actuation(ch, convention)
     st = planar_structure(ch, coms, syms, convention)
-    return dict(chain=ch, q=q, dq=dq, params=P, link_symbols=syms, p=p, pg=pg,
-                com_terms=coms, D=D, C=C, G=G, B=B, Ek=Ek, Ep=Ep, structure=st,
-                D_fast=fast_D(st, q), h_fast=fast_h(st, q, dq, g))
+    out = dict(chain=ch, q=q, dq=dq, params=P, link_symbols=syms, p=p, pg=pg,
+               com_terms=coms, D=D, C=C, G=G, B=B, Ek=Ek, Ep=Ep, structure=st,
+               D_fast=fast_D(st, q), h_fast=fast_h(st, q, dq, g),
+               S=joint_rate_matrix(ch))
+    if losses:
+        bs = damping_symbols(ch)
+        P.update(bs)
+        out.update(dissipation(ch, dq, bs))
+    return out
 
 
 def kinetic_energy_direct(ch, pg, syms, convention, q, dq):

@@ -12,7 +12,7 @@ from .checks import check_convention, check_dof
 from .numeric import PARTS, NumericModel
 
 
-def ensure_generated(dof, coords, convention):
+def ensure_generated(dof, coords, convention, losses=False):
     """Load the generated modules of a model, generating them first if missing.
 
     On a cache miss the model is derived with sympy and its modules are written to
@@ -26,6 +26,8 @@ def ensure_generated(dof, coords, convention):
         Coordinates of the model.
     convention : {"physical", "thesis"}
         Model convention.
+    losses : bool, optional
+        The model with joint damping.
 
     Returns
     -------
@@ -42,11 +44,12 @@ def ensure_generated(dof, coords, convention):
 
     def sources():
         from .symbolic import derive
-        return derive(dof, convention=convention, coords=coords).part_sources()
-    return codegen.cached_modules(codegen.model_key(dof, coords, convention), PARTS, sources)
+        return derive(dof, convention=convention, coords=coords, losses=losses).part_sources()
+    return codegen.cached_modules(codegen.model_key(dof, coords, convention, losses), PARTS,
+                                  sources)
 
 
-def numeric_model(dof, params=None, coords="shape", convention="physical"):
+def numeric_model(dof, params=None, coords="shape", convention="physical", losses=False):
     """The compiled model of a dof with a parameter set.
 
     Parameters
@@ -62,6 +65,9 @@ def numeric_model(dof, params=None, coords="shape", convention="physical"):
     convention : {"physical", "thesis"}
         The rigid-body model, or the one that reproduces the thesis's printed
         matrices (errata 1 and 6).
+    losses : bool, optional
+        The model with joint damping b1.. (default 0) on the hips and knees
+        (:func:`~biped_course.model.symbolic.derive`).
 
     Returns
     -------
@@ -73,4 +79,4 @@ def numeric_model(dof, params=None, coords="shape", convention="physical"):
     ModelError
         For an unsupported dof, coords or convention, or a bad parameter.
     """
-    return NumericModel(ensure_generated(dof, coords, convention), params)
+    return NumericModel(ensure_generated(dof, coords, convention, losses), params)

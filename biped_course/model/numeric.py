@@ -21,7 +21,8 @@ PARTS = ("dynamics", "kinematics", "impact")
 def validate_params(names, dof, convention, params=None):
     """Check a parameter set and return it complete, as floats in ``names`` order.
 
-    Missing centres of mass c_i default to l_i / 2.
+    Missing centres of mass c_i default to l_i / 2; missing joint damping coefficients
+    b_j (the models with losses) default to 0, the thesis's lossless model.
 
     Parameters
     ----------
@@ -44,8 +45,8 @@ def validate_params(names, dof, convention, params=None):
     ------
     ModelError
         Naming the culprit: an unknown or missing name, a value that is not a finite
-        number, a length, mass or inertia that is not positive, a negative g, a
-        centre of mass outside its link.
+        number, a length, mass or inertia that is not positive, a negative g or
+        damping coefficient b_j, a centre of mass outside its link.
     """
     if params is not None and not isinstance(params, Mapping):
         raise ModelError(f"params must be a dict name -> value (e.g. {{'m1': 5.0}}), "
@@ -71,13 +72,18 @@ def validate_params(names, dof, convention, params=None):
                     "use convention='physical' for unequal links")
             del given[k]
             continue
+        hint = ("; joint damping needs the model with losses (derive(..., losses=True), "
+                "numeric_model(..., losses=True))"
+                if k.startswith("b") and not any(nm.startswith("b") for nm in names) else "")
         raise ModelError(f"unknown parameter {k!r} for the dof-{dof} {convention} model "
-                         f"(its parameters: {', '.join(names)})")
+                         f"(its parameters: {', '.join(names)}){hint}")
     for nm in names:
         if nm.startswith("c") and nm not in given:
             i = nm[1:]
             if f"l{i}" in given:
                 given[nm] = float(given[f"l{i}"]) / 2
+        if nm.startswith("b") and nm not in given:
+            given[nm] = 0.0
     missing = [nm for nm in names if nm not in given]
     if missing:
         raise ModelError(f"missing parameter(s) {', '.join(missing)} for the dof-{dof} "
@@ -96,6 +102,9 @@ def validate_params(names, dof, convention, params=None):
             raise ModelError(f"parameter {nm}={v}: a {what} must be positive")
         if nm == "g" and v < 0:
             raise ModelError(f"parameter g={v}: gravity must not be negative")
+        if kind == "b" and v < 0:
+            raise ModelError(f"parameter {nm}={v}: a joint damping coefficient "
+                             "[N m s/rad] must be positive or zero")
         vals[nm] = v
     for nm in names:
         if nm.startswith("c"):
@@ -148,8 +157,10 @@ class NumericModel:
     """A compiled model with one parameter set.
 
     Callables (q, dq: length-n vectors): ``D(q)``, ``C(q, dq)``, ``G(q)``,
-    ``h(q, dq) = C dq + G``, ``B`` (array), ``accel(q, dq, u)`` = qdd of (2.50) by one
-    linear solve, ``positions(q)``, ``com(q)``, ``cog(q)`` (3.3), ``energy(q, dq)``,
+    ``h(q, dq) = C dq + G`` (+ Bd dq, the joint damping, in a model with losses),
+    ``B`` (array), ``accel(q, dq, u)`` = qdd of (2.50) by one linear solve,
+    ``R(q, dq)`` the Rayleigh dissipation, ``damping_matrix`` Bd = S' diag(b) S,
+    ``S`` the joint-rate matrix (qd_j = S qd), ``joint_names``, ``positions(q)``, ``com(q)``, ``cog(q)`` (3.3), ``energy(q, dq)``,
     ``impact(q, dq)`` -> (q+, dq+, F) of (2.66)-(2.72).  The raw generated modules
     are ``dyn``, ``kin`` and ``imp``; their functions take the parameter tuple ``p``.
 
@@ -185,6 +196,12 @@ class NumericModel:
         self.masses = d.masses(self.p)
         self.inertias = d.inertias(self.p)
         self.total_mass = float(self.masses.sum())
+        self.losses = bool(getattr(d, "LOSSES", False))
+        self.damping_names = list(getattr(d, "DAMPING_NAMES", []))
+        self.joint_names = list(getattr(d, "JOINT_NAMES", []))
+        self.S = np.asarray(d.JOINT_RATES, float)
+        self.damping_matrix = (d.damping_matrix(self.p) if self.losses
+                               else np.zeros((self.dof, self.dof)))
 
     def with_params(self, **changes):
         """A copy with some parameters changed (no re-derivation).
@@ -209,9 +226,85 @@ class NumericModel:
         return NumericModel({"dynamics": self.dyn, "kinematics": self.kin,
                              "impact": self.imp}, new)
 
+    def with_damping(self, b):
+        """A copy with every joint's damping coefficient set (no re-derivation).
+
+        Parameters
+        ----------
+        b : float or array_like
+            One coefficient for every joint, or one per joint (b1.. in the order of
+            :attr:`damping_names`) [N m s/rad].
+
+        Returns
+        -------
+        NumericModel
+            A new model over the same generated modules.
+
+        Raises
+        ------
+        ModelError
+            For a model without losses, the wrong number of coefficients, or a
+            negative one.
+        """
+        if not self.losses:
+            raise ModelError("this model has no joint damping: build it with losses=True")
+        vals = np.broadcast_to(np.asarray(b, float), (len(self.damping_names),)) \
+            if np.ndim(b) == 0 else np.asarray(b, float)
+        if vals.shape != (len(self.damping_names),):
+            raise ModelError(f"{vals.size} damping coefficients for "
+                             f"{len(self.damping_names)} joints ({', '.join(self.joint_names)})")
+        return self.with_params(**{k: float(v) for k, v in zip(self.damping_names, vals)})
+
     def __repr__(self):
         return (f"<NumericModel dof={self.dof} coords={self.coords!r} "
-                f"convention={self.convention!r}>")
+                f"convention={self.convention!r}{' losses' if self.losses else ''}>")
+
+    def R(self, q, dq):
+        """Rayleigh dissipation R = 1/2 qd_j' diag(b) qd_j, qd_j = S qd.
+
+        Half the power the joint damping takes out of the robot: dE/dt = -2R with no
+        input.  Zero for a model without losses.
+
+        Parameters
+        ----------
+        q : array_like, shape (n,)
+            Joint coordinates [rad] (R does not depend on them).
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        float
+            R [W].
+
+        Raises
+        ------
+        ModelError
+            For a state of the wrong length or with NaN or inf in it.
+        """
+        self._q(q)
+        dq = self._dq(dq)
+        return float(self.dyn.R(dq.tolist(), self.p)) if self.losses else 0.0
+
+    def joint_rates(self, dq):
+        """Relative joint rates qd_j = S qd (hips and knees, the motors' rates).
+
+        Parameters
+        ----------
+        dq : array_like, shape (n,)
+            Joint velocities [rad/s].
+
+        Returns
+        -------
+        ndarray, shape (n_joints,)
+            The joint rates [rad/s], in the order of :attr:`joint_names`.
+
+        Raises
+        ------
+        ModelError
+            For a vector of the wrong length or with NaN or inf in it.
+        """
+        return self.S @ self._dq(dq)
 
     # validated entry points ------------------------------------------------
     def _q(self, q):
@@ -283,7 +376,7 @@ class NumericModel:
         return self.dyn.G(self._q(q).tolist(), self.p)
 
     def h(self, q, dq):
-        """h(q, dq) = C(q, dq) dq + G(q).
+        """h(q, dq) = C(q, dq) dq + G(q), plus the damping Bd dq with losses.
 
         Parameters
         ----------

@@ -16,7 +16,7 @@ import sympy as sp
 from . import codegen
 from .impact import extended_model
 from .checks import check_convention, check_dof
-from .lagrange import kinetic_energy_direct, swing_model
+from .lagrange import joint_neighbours, kinetic_energy_direct, swing_model
 
 _MEMORY = {}
 model_key = codegen.model_key
@@ -33,6 +33,10 @@ class SymbolicModel:
     qI, dqI        extended coordinates [q; x; y] (2.51)
     Di, Ci, Gi, Bi the extended model (2.76)-(2.95); J_end the swing-foot Jacobian (2.61)
     Q, Pi          the relabelling q+ = Q q + Pi (2.71)-(2.74)
+    S              joint-rate matrix: the relative joint rates qd_j = S qd (hips, knees)
+    R, Bd, dR      with ``losses``: the Rayleigh dissipation R = 1/2 qd_j' diag(b) qd_j,
+                   the damping matrix Bd = S' diag(b) S and dR/dqd = Bd qd; the swing
+                   model is then D qdd + C qd + G + dR/dqd = B u
 
     Use :func:`derive`, which caches the model, rather than the constructor.
 
@@ -44,17 +48,24 @@ class SymbolicModel:
         Coordinate system.
     convention : {"physical", "thesis"}
         Model convention.
+    losses : bool, optional
+        Add joint damping (parameters b1.., one per joint).
     """
 
-    def __init__(self, dof, coords, convention):
+    def __init__(self, dof, coords, convention, losses=False):
         self.dof, self.coords, self.convention = dof, coords, convention
+        self.losses = bool(losses)
         t0 = time.perf_counter()
-        sw = swing_model(dof, coords, convention)
+        sw = swing_model(dof, coords, convention, losses=self.losses)
         ex = extended_model(sw)
         self.chain = sw["chain"]
         self.q, self.dq, self.params = sw["q"], sw["dq"], sw["params"]
         self.D, self.C, self.G, self.B = sw["D"], sw["C"], sw["G"], sw["B"]
         self.Ep = sw["Ep"]
+        self.S = sw["S"]
+        self.R = sw.get("R", sp.S.Zero)
+        self.Bd = sw.get("Bd", sp.zeros(dof, dof))
+        self.dR = sw.get("dR", sp.zeros(dof, 1))
         self.structure = sw["structure"]
         self._h_fast, self._D_fast = sw["h_fast"], sw["D_fast"]
         self.link_symbols = sw["link_symbols"]     # (l, m, J, c) per link
@@ -68,12 +79,19 @@ class SymbolicModel:
     # -- convenience -------------------------------------------------------
     @property
     def key(self):
-        return model_key(self.dof, self.coords, self.convention)
+        return model_key(self.dof, self.coords, self.convention, self.losses)
 
     @property
     def h(self):
-        """h(q, qd) = C qd + G, the right-hand side terms of (2.50)."""
-        return self.C * self.dq + self.G
+        """h(q, qd) = C qd + G (+ dR/dqd with losses), the right-hand side terms of (2.50)."""
+        h = self.C * self.dq + self.G
+        return h + self.dR if self.losses else h
+
+    @property
+    def damping_names(self):
+        """Names of the damping coefficients, b1.. in the order of the joints (none
+        without losses)."""
+        return [k for k in self.params if k.startswith("b")] if self.losses else []
 
     @property
     def n_inputs(self):
@@ -116,7 +134,8 @@ class SymbolicModel:
 
     def __repr__(self):
         return (f"<SymbolicModel dof={self.dof} coords={self.coords!r} "
-                f"convention={self.convention!r} params={self.param_names}>")
+                f"convention={self.convention!r}{' losses' if self.losses else ''} "
+                f"params={self.param_names}>")
 
     # -- code generation ---------------------------------------------------
     def _meta(self):
@@ -157,13 +176,25 @@ class SymbolicModel:
             fs("C", [aq, adq, ap], [mo(self.C)], "Coriolis matrix C(q, dq) (2.33).", cse),
             fs("G", [aq, ap], [mo(self.G)], "Gravity vector G(q) (2.31).", cse),
             fs("h", [aq, adq, ap], [mo(self._h_fast)],
-               "h(q, dq) = C dq + G, in the form A' f of lagrange.planar_structure.", cse),
+               "h(q, dq) = C dq + G + dR/ddq (the damping Bd dq, with losses), C dq + G "
+               "in the form A' f of lagrange.planar_structure." if self.losses else
+               "h(q, dq) = C dq + G, in the form A' f of lagrange.planar_structure.", cse,
+               addend=list(self.dR) if self.losses else None),
             fs("B", [ap], [mo(self.B)], "Input matrix B (2.32).", cse),
             fs("energy", [aq, adq, ap], [((), [self.Ek]), ((), [self.Ep])],
                "(Ek, Ep) (2.3)-(2.6).", cse),
             fs("masses", [ap], [((n,), masses)], "Link masses.", cse),
             fs("inertias", [ap], [((n,), inertias)], "Link moments of inertia J_i.", cse),
         ]
+        if self.losses:
+            dyn += [
+                fs("R", [adq, ap], [((), [self.R])],
+                   "Rayleigh dissipation R = 1/2 dq_j' diag(b) dq_j, dq_j = S dq [W/2].", cse),
+                fs("damping_matrix", [ap], [mo(self.Bd)],
+                   "Damping matrix Bd = S' diag(b) S: dR/ddq = Bd dq.", cse),
+            ]
+        joints = [f"{self.link_names[i - 1]} vs {self.link_names[nb - 1]}"
+                  for i, nb in joint_neighbours(self.chain)]
         kin = [
             fs("positions", [aq, ap], [mo(pos)], "Endpoints p_0..p_n, one row each (2.22)-(2.24).", cse),
             fs("com", [aq, ap], [mo(com)], "Link centres of mass, one row each.", cse),
@@ -183,8 +214,13 @@ class SymbolicModel:
         Pi = [float(v) for v in self.Pi]
         return {
             "dynamics": codegen.module_source(
+                "Swing-phase dynamics D qdd + C qd + G + dR/dqd = B u (2.27), with joint "
+                "damping." if self.losses else
                 "Swing-phase dynamics D qdd + C qd + G = B u (2.27).", meta, dyn,
-                what="derive()") + f"\nN_INPUTS = {self.n_inputs}\n",
+                {"JOINT_RATES": [[float(v) for v in row] for row in self.S.tolist()]},
+                what="derive()") + f"\nN_INPUTS = {self.n_inputs}\n"
+                + f"LOSSES = {self.losses}\nDAMPING_NAMES = {self.damping_names!r}\n"
+                + f"JOINT_NAMES = {joints!r}\n",
             "kinematics": codegen.module_source(
                 "Forward kinematics (2.21)-(2.24) and centre of gravity (3.3).", meta, kin,
                 what="derive()") + "\n" + kin_meta,
@@ -272,9 +308,12 @@ class SymbolicModel:
         Returns
         -------
         dict
-            Name -> LaTeX of D, C, G, B, Di, Ci, Gi, Bi, Q, Pi.
+            Name -> LaTeX of D, C, G, B, Di, Ci, Gi, Bi, Q, Pi; with losses also S
+            (joint rates), R (the dissipation) and Bd (the damping matrix).
         """
         names = ("D", "C", "G", "B", "Di", "Ci", "Gi", "Bi", "Q", "Pi")
+        if self.losses:
+            names += ("S", "R", "Bd")
         return {k: sp.latex(getattr(self, k)) for k in names}
 
     def latex_document(self):
@@ -287,7 +326,7 @@ class SymbolicModel:
             per matrix of :meth:`latex`.
         """
         body = [f"% biped_course model dof={self.dof} coords={self.coords} "
-                f"convention={self.convention}"]
+                f"convention={self.convention}" + (" losses" if self.losses else "")]
         for k, v in self.latex().items():
             body.append(f"\\[ {k} = {v} \\]")
         return "\n".join(body) + "\n"
@@ -319,10 +358,18 @@ class SymbolicModel:
         return NumericModel(codegen.cached_modules(self.key, PARTS, self.part_sources), params)
 
 
-def derive(dof, convention="physical", coords="shape"):
+def derive(dof, convention="physical", coords="shape", losses=False):
     """Derive the symbolic model, cached in memory and on disk.
 
-    The cache is kept per dof, coords and convention.
+    The cache is kept per dof, coords, convention and losses.  With ``losses`` the
+    model has joint damping: a Rayleigh dissipation R = 1/2 qd_j' diag(b) qd_j over
+    the relative joint rates qd_j = S qd of the hips and knees (the stance foot's
+    contact is a free pivot, undamped), and the swing model
+    D qdd + C qd + G + S' diag(b) S qd = B u.  The coefficients b1.. [N m s/rad]
+    are parameters (default 0), numbered like the joints (``JOINT_NAMES`` of the
+    generated dynamics; in the physical convention the columns of B).  It is a model
+    of its own (cache key ``..._losses``): the lossless model is untouched, and
+    b = 0 reproduces it bit for bit.
 
     Parameters
     ----------
@@ -333,6 +380,8 @@ def derive(dof, convention="physical", coords="shape"):
         matrices.
     coords : {"shape", "relative"}
         Shape coordinates (2.22)-(2.24) or the DH relative chain (2.15)-(2.21).
+    losses : bool, optional
+        Add the joint damping.
 
     Returns
     -------
@@ -346,7 +395,8 @@ def derive(dof, convention="physical", coords="shape"):
     """
     check_convention(convention)
     dof = check_dof(dof, coords)
-    key = model_key(dof, coords, convention)
+    losses = bool(losses)
+    key = model_key(dof, coords, convention, losses)
     if key in _MEMORY:
         return _MEMORY[key]
     path = codegen.cache_dir(key) / "symbolic.pkl"
@@ -360,7 +410,7 @@ def derive(dof, convention="physical", coords="shape"):
     if model is None:
         if path.exists():
             codegen._stale(path, "content changed or unreadable")
-        model = SymbolicModel(dof, coords, convention)
+        model = SymbolicModel(dof, coords, convention, losses)
         try:
             codegen.write_verified(path, pickle.dumps(model))
         except OSError:

@@ -34,8 +34,9 @@ def kernel(model):
     module
         The kernel, with its ``flow``, ``rk4_phase`` and ``check_fall``.
     """
-    key = codegen.model_key(model.dof, model.coords, model.convention)
-    ensure_generated(model.dof, model.coords, model.convention)
+    losses = getattr(model, "losses", False)
+    key = codegen.model_key(model.dof, model.coords, model.convention, losses)
+    ensure_generated(model.dof, model.coords, model.convention, losses)
     folder = codegen.cache_dir(key)
     template = TEMPLATE.read_text()
     path = folder / f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}.py"
