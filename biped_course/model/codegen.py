@@ -69,6 +69,11 @@ def function_source(name, args, outputs, doc="", cse=True, addend=None):
     -------
     str
         The function's source, ending with a newline.
+
+    Raises
+    ------
+    ValueError
+        If ``addend`` does not have one entry per output entry.
     """
     import sympy as sp
     pr = _printer()
