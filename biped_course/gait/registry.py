@@ -313,6 +313,10 @@ def build(name_or_gait, **changes):
     **changes
         Override gait entries: ``params``, ``u_max``, ``zmax``, ``vmax``, ``K`` ...
         (with ``K=None`` the LQR gain is designed from zmax and vmax).
+        ``damping=b`` walks the model with losses, every joint damped by b
+        [N m s/rad] (a number, or one per joint), known to the controller;
+        ``plant_damping=b`` damps the plant alone, the controller keeping the model
+        of ``damping`` (lossless by default): a model mismatch.
 
     Returns
     -------
@@ -330,12 +334,20 @@ def build(name_or_gait, **changes):
     g.update(changes)
     params = g["params"]
     params = PRESETS[params]["params"] if isinstance(params, str) else params
-    model = numeric_model(g["dof"], params, coords="shape", convention=g["convention"])
+    damping, plant_damping = g.get("damping"), g.get("plant_damping")
+    model = numeric_model(g["dof"], params, coords="shape", convention=g["convention"],
+                          losses=damping is not None)
+    if damping is not None:
+        model = model.with_damping(damping)
+    plant = None
+    if plant_damping is not None:
+        plant = numeric_model(g["dof"], model.params, coords="shape",
+                              convention=g["convention"], losses=True).with_damping(plant_damping)
     out = OutputFamily.load(g["outputs"], g["dof"])
     K = (np.asarray(g["K"], float) if g.get("K") is not None else
          lqr.design(out.relative_degree, g["zmax"], g["vmax"]).K)
     w = Walker(model, out, K, u_max=g.get("u_max"), impact_rule=g.get("impact_rule", "crossing"),
-               name=g.get("name", ""))
+               name=g.get("name", ""), plant=plant)
     w.gait = g
     return w
 

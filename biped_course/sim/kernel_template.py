@@ -62,9 +62,11 @@ def bezier3(alpha, s):
 
 
 @jit
-def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out):
     """One evaluation of the closed loop (fig. 3.1): returns (ddq, status) and writes
-    [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end]."""
+    [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end].
+    Bp: the plant's joint damping the controller does not know (n x n), or an empty
+    (0 x 0) array when the plant is the controller's model."""
     n = q.shape[0]
     m = B.shape[1]
     Dm = D(q, p)          # noqa: F821  (D, h, positions: the generated code above)
@@ -109,13 +111,15 @@ def control(q, dq, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
         out[2 * m + i] = y[i]
         out[3 * m + i] = dy[i]
     ddq = XB @ out[m:2 * m].copy() - Xh
+    if Bp.shape[0] > 0:                               # model mismatch: the plant's damping
+        ddq = ddq - np.linalg.solve(Dm, Bp @ dq)
     return ddq, RUNNING
 
 
 @jit
-def flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out):
     n = x.shape[0] // 2
-    ddq, st = control(x[:n].copy(), x[n:].copy(), p, B, H0, alpha, c, phase, K, umax, cond_max, out)
+    ddq, st = control(x[:n].copy(), x[n:].copy(), p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out)
     dx = np.empty(2 * n)
     dx[:n] = x[n:]
     dx[n:] = ddq
@@ -123,11 +127,11 @@ def flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out):
 
 
 @jit
-def rk4_step(x, dt, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
-    k1, s1 = flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, out)
-    k2, s2 = flow(x + 0.5 * dt * k1, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k3, s3 = flow(x + 0.5 * dt * k2, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k4, s4 = flow(x + dt * k3, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
+def rk4_step(x, dt, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out, tmp):
+    k1, s1 = flow(x, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out)
+    k2, s2 = flow(x + 0.5 * dt * k1, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
+    k3, s3 = flow(x + 0.5 * dt * k2, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
+    k4, s4 = flow(x + dt * k3, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
     st = max(max(s1, s2), max(s3, s4))
     if st != RUNNING and s1 == RUNNING:
         out[out.shape[0] - 1] = tmp[tmp.shape[0] - 1]     # report the failing stage's cond
@@ -157,7 +161,7 @@ def check_fall(P, sw, hip, fall_height, tol, x_dead):
 
 
 @jit
-def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
+def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp,
               sw, hip, x_dead, fall_height, tol, contact, dq_max, T, X, CO):
     """Integrate one swing phase with fixed-step RK4 from t = 0.
 
@@ -178,7 +182,7 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
     kmax = T.shape[0]
     while True:
         out = CO[k]
-        x_new, st = rk4_step(x, Ts, p, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp)
+        x_new, st = rk4_step(x, Ts, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out, tmp)
         T[k] = t
         X[k] = x
         k += 1
@@ -200,12 +204,12 @@ def rk4_phase(x0, Ts, t_max, p, B, H0, alpha, c, phase, K, umax, cond_max,
             lo, hi = 0.0, Ts
             for _ in range(40):                        # bisection on the step size
                 mid = 0.5 * (lo + hi)
-                xm, _ = rk4_step(x, mid, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+                xm, _ = rk4_step(x, mid, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp, tmp)
                 if foot_state(xm, p, sw)[1] > 0.0:
                     lo = mid
                 else:
                     hi = mid
-            xe, _ = rk4_step(x, hi, p, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+            xe, _ = rk4_step(x, hi, p, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp, tmp)
             return k, IMPACT, t + hi, xe, -1
         x = x_new
         t += Ts

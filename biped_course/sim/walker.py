@@ -299,22 +299,42 @@ class Walker:
         A joint rate above this [rad/s] is a numerical blow-up (diverged), not a walk.
     name : str, optional
         For messages.
+    plant : NumericModel, optional
+        The robot that is integrated, when it differs from the controller's
+        ``model`` (a model mismatch); it may differ only in its joint damping (a
+        model with losses, :attr:`NumericModel.damping_matrix`): the controller
+        cancels ``model``'s damping, the plant feels its own.  None: the plant is
+        ``model``.  The impacts are the same (damping does not enter them).
 
     Raises
     ------
     SimulationError
-        If the model is not in shape coordinates, or for an unknown impact rule.
+        If the model is not in shape coordinates, for an unknown impact rule, or a
+        plant that differs from the model in more than its joint damping.
     DesignError
         If the outputs or the gain do not fit the model.
     """
 
     def __init__(self, model, outputs, K, u_max=None, x_dead=None, fall_height=None,
                  ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", speed_limit=1e3,
-                 name=""):
+                 name="", plant=None):
         if model.coords != "shape":
             raise SimulationError("the walker runs in shape coordinates; convert with "
                              "shape2rel / rel2shape")
         self.model, self.outputs = model, outputs
+        self.plant = plant
+        self._Bp = np.zeros((0, 0))
+        if plant is not None:
+            same = (plant.dof == model.dof and plant.coords == model.coords
+                    and plant.convention == model.convention
+                    and all(plant.params.get(k) == v for k, v in model.params.items()
+                            if not k.startswith("b")))
+            if not same:
+                raise SimulationError("the plant may differ from the controller's model "
+                                      "only in its joint damping (same dof, coords, "
+                                      "convention and link parameters)")
+            self._Bp = np.ascontiguousarray(plant.damping_matrix - model.damping_matrix,
+                                            dtype=float)
         self.controller = Controller(model, outputs, K, u_max=u_max, cond_max=cond_max)
         self.K = self.controller.K
         self.u_max = u_max
@@ -353,7 +373,7 @@ class Walker:
                   x_dead=self.x_dead, fall_height=self.fall_height,
                   ground_tol=self.ground_tol, cond_max=self.cond_max,
                   speed_limit=self.speed_limit,
-                  impact_rule=self.impact_rule, name=self.name)
+                  impact_rule=self.impact_rule, name=self.name, plant=self.plant)
         kw.update(changes)
         return Walker(**kw)
 
@@ -380,7 +400,7 @@ class Walker:
                 np.broadcast_to(np.asarray(self.u_max, float), (o.m,)).astype(float)
             self._args_cache = (np.asarray(m.p, float), np.ascontiguousarray(m.B, float),
                                 f.H0, f.alpha, f.c, f.phase, np.ascontiguousarray(self.K),
-                                umax, self.cond_max)
+                                umax, self.cond_max, self._Bp)
         return self._args_cache
 
     def _controller_out(self, t, x, out):
@@ -391,7 +411,7 @@ class Walker:
         out[4 * m] = np.linalg.cond(A)
         M, u, y, dy = self.controller.torques(q, dq, t)
         out[:4 * m] = np.r_[M, u, y, dy]
-        return np.concatenate([dq, self.model.accel(q, dq, u)])
+        return np.concatenate([dq, (self.plant or self.model).accel(q, dq, u)])
 
     def flow(self, t, x, out=None):
         """dx/dt of the controlled swing phase.
