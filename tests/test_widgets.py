@@ -117,3 +117,20 @@ def test_lqr_panel_updates_gain_and_poles():
     np.testing.assert_allclose(p.result.K[1, 2:], [40, 4 * np.sqrt(30)], atol=1e-6)
     poles = p.figures["lqr"].axes[0].lines[0].get_xdata()
     np.testing.assert_allclose(np.sort(poles), np.sort(p.result.poles.real))
+
+
+def test_dashboard_damping_slider_changes_the_walk():
+    d = Dashboard("walk3")
+    d.steps.value = 3
+    d.walk_button.click()
+    ref = d.result
+    assert not ref.walker.model.losses
+    d.damping.value = 2.0               # a slider move walks again
+    known = d.result
+    assert known.walker.model.losses and known.outcome.ok, d.status.value
+    assert all(known.walker.model.params[k] == 2.0 for k in known.walker.model.damping_names)
+    assert np.abs(known.u - ref.u).max() > 1e-3        # the same gait, other torques
+    d.damping_known.value = False       # the controller keeps the lossless model
+    mis = d.result
+    assert not mis.walker.model.losses and mis.walker.plant.params["b1"] == 2.0
+    assert np.abs(mis.x_final - ref.x_final).max() > 1e-4

@@ -311,9 +311,14 @@ class Dashboard:
         self.umax = W.FloatSlider(value=0.0, min=0.0, max=300.0, step=5.0,
                                   description="u_max [N m]", continuous_update=False,
                                   tooltip="0: no saturation")
+        self.damping = W.FloatSlider(value=0.0, min=0.0, max=10.0, step=0.1,
+                                     description="joint damping b [N m s/rad]",
+                                     continuous_update=False,
+                                     tooltip="every hip and knee damped by b (0: no losses)")
+        self.damping_known = W.Checkbox(value=True, description="controller knows the damping")
         self.drop = W.BoundedIntText(value=10, min=1, max=200, description="Drop", layout=lay)
         for s in (self.mass_scale, self.leg_scale, *self.design_sliders.values(), self.zmax,
-                  self.vmax, self.umax, self.rtol, self.atol):
+                  self.vmax, self.umax, self.damping, self.rtol, self.atol):
             s.style = {"description_width": "110px"}
         # buttons
         B = lambda d, **kw: W.Button(description=d, layout=W.Layout(width="110px"), **kw)  # noqa: E731
@@ -350,7 +355,7 @@ class Dashboard:
         self.dof.observe(lambda ch: self._safe(self._dof_changed), names="value")
         self.gait.observe(lambda ch: self._safe(self._gait_changed), names="value")
         for s in (self.mass_scale, self.leg_scale, *self.design_sliders.values(), self.zmax,
-                  self.vmax, self.umax):
+                  self.vmax, self.umax, self.damping, self.damping_known):
             s.observe(self._slider_moved, names="value")
         self._loading = False
         self._gait_changed()
@@ -360,7 +365,8 @@ class Dashboard:
             W.HBox([self.steps, self.Ts, self.tstep, self.Tsim]),
             W.HBox([self.solver, self.rtol, self.atol]),
             W.HBox([W.VBox([self.mass_scale, self.leg_scale, *self.design_sliders.values()]),
-                    W.VBox([self.zmax, self.vmax, self.umax, self.drop])]),
+                    W.VBox([self.zmax, self.vmax, self.umax, self.damping, self.damping_known,
+                            self.drop])]),
             W.HBox([self.walk_button, self.play_button, self.stop_button, self.figs_button,
                     self.orb_button, self.gait_button, self.cog_button, self.reset_button]),
             self.status, self.view, self.anim, self.plots,
@@ -425,7 +431,10 @@ class Dashboard:
 
         The gait's parameters are scaled by the torso-mass and leg-length sliders;
         its design sliders, the LQR bounds z_max and v_max and the torque limit
-        u_max [N m] (0: no saturation) are applied.
+        u_max [N m] (0: no saturation) are applied.  The joint damping b > 0 walks
+        the model with losses, every b_i = b, in the controller's model too (the
+        robot walks the same gait with more torque) unless "controller knows the
+        damping" is off (the plant alone is damped: a model mismatch).
 
         Returns
         -------
@@ -455,6 +464,9 @@ class Dashboard:
             g["zmax"] = [self.zmax.value, 10 * self.zmax.value] * m
             g["vmax"] = [self.vmax.value] * m
         g["u_max"] = self.umax.value if self.umax.value > 0 else None
+        if self.damping.value > 0:
+            key = "damping" if self.damping_known.value else "plant_damping"
+            g[key] = float(self.damping.value)
         return self._registry.build(g)
 
     def initial_state(self, walker):
