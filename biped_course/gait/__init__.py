@@ -8,7 +8,7 @@
 steps)`` walks it, ``find_gait(name)`` reproduces the search behind a gait, and
 ``register(WalkerSpec(...))`` adds a walker (see the README, "Add a walker").
 :mod:`.losses` walks a gait with joint damping: ``cost_of_transport``,
-``peak_torque``, ``damping_walk``, ``largest_damping``.
+``peak_torque``, ``damping_walk``, ``damping_sweep``, ``largest_damping``.
 
 May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
 :mod:`~biped_course.control` and :mod:`~biped_course.sim`.
@@ -16,8 +16,9 @@ May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
 from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_gait, gait,
                        names, on_constraints, register, spec, unregister, walk)
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
-from .losses import cost_of_transport, damping_walk, largest_damping, peak_torque  # noqa: E402
+from .losses import (cost_of_transport, damping_sweep, damping_walk, largest_damping,  # noqa: E402
+                     peak_torque)
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
            "names", "on_constraints", "register", "spec", "unregister", "walk",
-           "cost_of_transport", "damping_walk", "largest_damping", "peak_torque"]
+           "cost_of_transport", "damping_sweep", "damping_walk", "largest_damping", "peak_torque"]

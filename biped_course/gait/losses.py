@@ -180,3 +180,43 @@ def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw)
         else:
             hi = mid
     return lo, dict(bracket=(lo, hi), walks=walks, capped=False)
+
+
+def damping_sweep(name, bs, steps=20, mismatch=False, **kw):
+    """Walk a gait at several joint dampings: cost of transport, peak torque, tracking.
+
+    Parameters
+    ----------
+    name : str
+        A registered walker name.
+    bs : sequence of float
+        The damping coefficients to walk [N m s/rad].
+    steps : int, optional
+        The steps of each walk.
+    mismatch : bool, optional
+        The controller keeps the lossless model (see :func:`damping_walk`).
+    **kw
+        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+
+    Returns
+    -------
+    dict
+        Arrays over ``bs``: ``b``, ``cot`` (NaN for a walk that advanced nowhere),
+        ``peak_torque`` [N m], ``max_y`` (largest output error of the last step
+        walked [rad]), ``steps`` (completed), ``walked`` (bool).
+    """
+    out = {k: [] for k in ("b", "cot", "peak_torque", "max_y", "steps", "walked")}
+    for b in bs:
+        res = damping_walk(name, float(b), steps, mismatch=mismatch, **kw)
+        try:
+            cot = cost_of_transport(res)
+        except WalkerError:
+            cot = float("nan")
+        last = res.step == res.step.max() if res.step.size else slice(None)
+        out["b"].append(float(b))
+        out["cot"].append(cot)
+        out["peak_torque"].append(peak_torque(res))
+        out["max_y"].append(float(np.abs(res.y[last]).max()) if res.y.size else float("nan"))
+        out["steps"].append(res.n_steps)
+        out["walked"].append(bool(res.outcome.ok and res.n_steps >= steps))
+    return {k: np.asarray(v) for k, v in out.items()}
