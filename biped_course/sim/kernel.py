@@ -154,7 +154,7 @@ def compile_now():
     arrays = (A, np.zeros(n), np.eye(n), np.eye(n), np.zeros(n), np.zeros((n + 1, n)),
               np.zeros((n, n)))
     ctrl = (np.ones((n, m)), np.ones((m, n)), np.ones((m, 2)), np.zeros(n),
-            np.array([0.0, 0.0, 1.0]), np.ones((m, 2 * m)), np.zeros(m), 1e8)
+            np.array([0.0, 0.0, 1.0]), np.ones((m, 2 * m)), np.zeros(m), 1e8, np.zeros((0, 0)))
     x = np.r_[np.full(n, 3.0), np.zeros(n)]
     out = np.empty(4 * m + 1)
     k.flow(x, *arrays, *ctrl, out)
@@ -221,7 +221,8 @@ class SafeKernel:
         The name it is imported under.
     """
 
-    _OURS = (ArithmeticError, ValueError, IndexError)   # errors the kernel itself may raise
+    # errors of the call itself (wrong arguments, the kernel's own), not of numba's cache
+    _OURS = (ArithmeticError, ValueError, IndexError, TypeError)
 
     def __init__(self, module, path, name):
         self._module, self._path, self._name = module, Path(path), name

@@ -291,9 +291,12 @@ def bezier3(alpha, s):
 
 
 @jit
-def control(q, dq, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def control(q, dq, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp,
+            out):
     """One evaluation of the closed loop (fig. 3.1): returns (ddq, status) and writes
-    [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end]."""
+    [M, u, y, dy, cond] into ``out``.  phase = [theta0, theta_start, theta_end].
+    Bp: the plant's joint damping the controller does not know (n x n), or an empty
+    (0 x 0) array when the plant is the controller's model."""
     n = q.shape[0]
     m = B.shape[1]
     Dm = D(q, A, bb, mu, D0)
@@ -338,14 +341,16 @@ def control(q, dq, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, 
         out[2 * m + i] = y[i]
         out[3 * m + i] = dy[i]
     ddq = matvec(XB, out[m:2 * m].copy()) - Xh
+    if Bp.shape[0] > 0:                               # model mismatch: the plant's damping
+        ddq = ddq - gauss_solve(Dm, matvec(Bp, dq).reshape(n, 1))[:, 0]
     return ddq, RUNNING
 
 
 @jit
-def flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out):
+def flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out):
     n = x.shape[0] // 2
     ddq, st = control(x[:n].copy(), x[n:].copy(), A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax,
-                      cond_max, out)
+                      cond_max, Bp, out)
     dx = np.empty(2 * n)
     dx[:n] = x[n:]
     dx[n:] = ddq
@@ -353,11 +358,12 @@ def flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_ma
 
 
 @jit
-def rk4_step(x, dt, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp):
-    k1, s1 = flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out)
-    k2, s2 = flow(x + 0.5 * dt * k1, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k3, s3 = flow(x + 0.5 * dt * k2, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
-    k4, s4 = flow(x + dt * k3, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp)
+def rk4_step(x, dt, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp,
+             out, tmp):
+    k1, s1 = flow(x, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out)
+    k2, s2 = flow(x + 0.5 * dt * k1, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
+    k3, s3 = flow(x + 0.5 * dt * k2, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
+    k4, s4 = flow(x + dt * k3, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp)
     st = max(max(s1, s2), max(s3, s4))
     if st != RUNNING and s1 == RUNNING:
         out[out.shape[0] - 1] = tmp[tmp.shape[0] - 1]     # report the failing stage's cond
@@ -387,7 +393,8 @@ def check_fall(P, sw, hip, fall_height, tol, x_dead):
 
 
 @jit
-def rk4_phase(x0, Ts, t_max, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max,
+def rk4_phase(x0, Ts, t_max, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax,
+              cond_max, Bp,
               sw, hip, x_dead, fall_height, tol, contact, dq_max, T, X, CO):
     """Integrate one swing phase with fixed-step RK4 from t = 0.
 
@@ -408,7 +415,7 @@ def rk4_phase(x0, Ts, t_max, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase,
     kmax = T.shape[0]
     while True:
         out = CO[k]
-        x_new, st = rk4_step(x, Ts, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, out, tmp)
+        x_new, st = rk4_step(x, Ts, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, out, tmp)
         T[k] = t
         X[k] = x
         k += 1
@@ -430,12 +437,12 @@ def rk4_phase(x0, Ts, t_max, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase,
             lo, hi = 0.0, Ts
             for _ in range(40):                        # bisection on the step size
                 mid = 0.5 * (lo + hi)
-                xm, _ = rk4_step(x, mid, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+                xm, _ = rk4_step(x, mid, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp, tmp)
                 if foot_state(xm, A, bb, Lam, sw)[1] > 0.0:
                     lo = mid
                 else:
                     hi = mid
-            xe, _ = rk4_step(x, hi, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, tmp, tmp)
+            xe, _ = rk4_step(x, hi, A, bb, mu, D0, gg, Lam, Dd, B, H0, alpha, c, phase, K, umax, cond_max, Bp, tmp, tmp)
             return k, IMPACT, t + hi, xe, -1
         x = x_new
         t += Ts

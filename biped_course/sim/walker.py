@@ -300,22 +300,42 @@ class Walker:
         A joint rate above this [rad/s] is a numerical blow-up (diverged), not a walk.
     name : str, optional
         For messages.
+    plant : NumericModel, optional
+        The robot that is integrated, when it differs from the controller's
+        ``model`` (a model mismatch); it may differ only in its joint damping (a
+        model with losses, :attr:`NumericModel.damping_matrix`): the controller
+        cancels ``model``'s damping, the plant feels its own.  None: the plant is
+        ``model``.  The impacts are the same (damping does not enter them).
 
     Raises
     ------
     SimulationError
-        If the model is not in shape coordinates, or for an unknown impact rule.
+        If the model is not in shape coordinates, for an unknown impact rule, or a
+        plant that differs from the model in more than its joint damping.
     DesignError
         If the outputs or the gain do not fit the model.
     """
 
     def __init__(self, model, outputs, K, u_max=None, x_dead=None, fall_height=None,
                  ground_tol=1e-3, cond_max=1e8, impact_rule="crossing", speed_limit=1e3,
-                 name=""):
+                 name="", plant=None):
         if model.coords != "shape":
             raise SimulationError("the walker runs in shape coordinates; convert with "
                              "shape2rel / rel2shape")
         self.model, self.outputs = model, outputs
+        self.plant = plant
+        self._Bp = np.zeros((0, 0))
+        if plant is not None:
+            same = (plant.dof == model.dof and plant.coords == model.coords
+                    and plant.convention == model.convention
+                    and all(plant.params.get(k) == v for k, v in model.params.items()
+                            if not k.startswith("b")))
+            if not same:
+                raise SimulationError("the plant may differ from the controller's model "
+                                      "only in its joint damping (same dof, coords, "
+                                      "convention and link parameters)")
+            self._Bp = np.ascontiguousarray(plant.damping_matrix - model.damping_matrix,
+                                            dtype=float)
         self.controller = Controller(model, outputs, K, u_max=u_max, cond_max=cond_max)
         self.K = self.controller.K
         self.u_max = u_max
@@ -354,7 +374,7 @@ class Walker:
                   x_dead=self.x_dead, fall_height=self.fall_height,
                   ground_tol=self.ground_tol, cond_max=self.cond_max,
                   speed_limit=self.speed_limit,
-                  impact_rule=self.impact_rule, name=self.name)
+                  impact_rule=self.impact_rule, name=self.name, plant=self.plant)
         kw.update(changes)
         return Walker(**kw)
 
@@ -388,7 +408,7 @@ class Walker:
             self._args_cache = (*model_arrays(self.model),
                                 np.ascontiguousarray(self.model.B, float),
                                 f.H0, f.alpha, f.c, f.phase, np.ascontiguousarray(self.K),
-                                umax, self.cond_max)
+                                umax, self.cond_max, self._Bp)
         return self._args_cache
 
     def flow(self, t, x, out=None):
@@ -417,7 +437,11 @@ class Walker:
         x = np.asarray(x, float)
         eng = self.engine
         if eng is None:
-            return self.controller.flow(t, x, out)
+            dx = self.controller.flow(t, x, out)
+            if self._Bp.shape[0]:                     # the plant's damping the model lacks
+                n = self.model.dof
+                dx[n:] -= np.linalg.solve(self.model.D(x[:n]), self._Bp @ x[n:])
+            return dx
         dx, st = eng.flow(x, *self._args(), out)
         if st == 4:
             n = self.model.dof
