@@ -105,7 +105,7 @@ def test_the_checker_sees_a_planted_upward_import_and_cycle(tmp_path, monkeypatc
 # walkers: one module each, a registry
 # ---------------------------------------------------------------------------
 def test_registry_lists_the_walkers_and_defaults():
-    assert gait.names() == ["walk3", "rabbit5", "thesis3", "thesis5"]
+    assert gait.names() == ["walk3", "rabbit5", "thesis3", "thesis5", "walk3_hzd", "rabbit5_hzd"]
     assert gait.dofs() == [3, 5]
     assert {(d, c): gait.default_walker(d, c) for d in (3, 5) for c in ("physical", "thesis")} \
         == {(3, "physical"): "walk3", (3, "thesis"): "thesis3",

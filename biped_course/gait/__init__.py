@@ -2,6 +2,8 @@
 
 * :mod:`.walk3` -- the three-link biped with torso on Bezier virtual constraints;
 * :mod:`.rabbit5` -- RABBIT, five links, knee bent mid-swing;
+* :mod:`.walk3_hzd`, :mod:`.rabbit5_hzd` -- the same on hybrid-invariant constraints
+  (hybrid zero dynamics, :mod:`biped_course.control.hzd`);
 * :mod:`.thesis3`, :mod:`.thesis5` -- the thesis's own settings (2.113), (2.116).
 
 ``build(name)`` gives a ready :class:`~biped_course.sim.walker.Walker`, ``walk(name,
@@ -14,6 +16,7 @@ May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
 from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_gait, gait,
                        names, on_constraints, register, spec, unregister, walk)
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
+from . import walk3_hzd, rabbit5_hzd  # noqa: E402,F401
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
            "names", "on_constraints", "register", "spec", "unregister", "walk"]

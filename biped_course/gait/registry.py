@@ -49,7 +49,10 @@ class WalkerSpec:
         ``pose(**design) ->`` the post-impact pose; with it the initial state is that
         pose with a velocity on the constraints at phase rate ``design["theta_dot"]``.
     q0, dq0 : list, optional
-        An explicit initial state (used when ``pose`` is None).
+        An explicit initial state (used when ``pose`` and ``start`` are None).
+    start : callable, optional
+        ``start(**design) -> (q0, dq0)``: the initial state itself (e.g. the fixed
+        point of the hybrid zero dynamics); used before ``pose``.
     zmax, vmax : list
         LQR bounds (2.131); ``K`` a fixed gain instead (e.g. the printed (2.134)).
     K : list, optional
@@ -76,6 +79,7 @@ class WalkerSpec:
     outputs: Callable
     design: dict = field(default_factory=dict)
     pose: Callable = None
+    start: Callable = None
     q0: list = None
     dq0: list = None
     zmax: list = None
@@ -129,7 +133,9 @@ class WalkerSpec:
             raise WalkerError(f"walker {self.name!r} has no design parameter(s) "
                               f"{sorted(unknown)}; it has {sorted(self.design)}")
         out = self.outputs(**self.output_args(d))
-        if self.pose is not None:
+        if self.start is not None:
+            q0, dq0 = (np.asarray(v, float) for v in self.start(**self.output_args(d)))
+        elif self.pose is not None:
             q0 = np.asarray(self.pose(**self.output_args(d)), float)
             dq0 = on_constraints(out, q0, d.get("theta_dot", 1.0))
         else:
@@ -162,8 +168,9 @@ def register(spec):
     """
     if not isinstance(spec, WalkerSpec):
         raise WalkerError(f"register() takes a WalkerSpec, not {type(spec).__name__}")
-    if spec.pose is None and (spec.q0 is None or spec.dq0 is None):
-        raise WalkerError(f"walker {spec.name!r} needs a pose function or q0 and dq0")
+    if spec.pose is None and spec.start is None and (spec.q0 is None or spec.dq0 is None):
+        raise WalkerError(f"walker {spec.name!r} needs a pose function or q0 and dq0 "
+                          "(or a start function)")
     if spec.K is None and (spec.zmax is None or spec.vmax is None):
         raise WalkerError(f"walker {spec.name!r} needs zmax and vmax, or a gain K")
     _REGISTRY[spec.name] = spec

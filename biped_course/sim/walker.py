@@ -123,6 +123,9 @@ class Step:
         Impact impulse [N s].
     friction_ratio : float, optional
         |F_x / F_y| of the impact (2.64).
+    liftoff : float, optional
+        Vertical velocity of the trailing (old stance) foot right after the impact
+        [m/s]; > 0 when it lifts off.
     """
     index: int
     t0: float
@@ -131,6 +134,7 @@ class Step:
     length: float = float("nan")      # stance-to-landing-foot distance [m]
     F: np.ndarray = None              # impact impulse [N s]
     friction_ratio: float = float("nan")
+    liftoff: float = float("nan")     # trailing foot's vertical take-off velocity [m/s]
 
 
 @dataclass
@@ -704,6 +708,7 @@ class Walker:
                 step.length = float(self.model.kin.positions(xe[:n], self.model.p)
                                     [self.model.swing_foot_index, 0])
                 step.F, step.friction_ratio = r.F, r.friction_ratio
+                step.liftoff = float(r.dq_extended[-1])
                 x_st += step.length
                 x = np.concatenate([r.q, r.dq])
                 t0 += ph.t_event
