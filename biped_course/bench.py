@@ -366,3 +366,48 @@ def bench_rk4_dof3(steps=10):
 
 
 BENCHMARKS += [bench_walk10_dof3, bench_walk10_dof5, bench_rk4_dof3]
+
+
+def bench_hzd_map_dof5(repeat=5):
+    """Time one evaluation of RABBIT's restricted (HZD) map against the full return map.
+
+    Ours: :func:`~biped_course.control.hzd.restricted_map` from scratch for
+    ``rabbit5_hzd``'s constraints -- the impact gain delta_zero (one impact solve) and
+    V_zero (16-node Gauss-Legendre quadrature of the zero dynamics) -- and then
+    rho(zeta*) once; what an optimizer pays for a new set of coefficients.  Baseline:
+    one evaluation of the full-order return map (one RK4 swing phase at Ts = 1 ms in
+    the compiled kernel, and the impact) from the gait's post-impact state.
+
+    Parameters
+    ----------
+    repeat : int, optional
+        Rounds; the best is kept.
+
+    Returns
+    -------
+    dict
+        The benchmark entry: ``name``, ``seconds`` (ours), ``baseline`` (what it is
+        compared with), ``baseline_seconds``, ``ratio`` (seconds / baseline_seconds,
+        None if the baseline took no time) and ``note``.
+    """
+    import numpy as np
+
+    from .control import hzd
+    from .gait import build
+    w = build("rabbit5_hzd")
+    x0 = np.r_[w.gait["q0"], w.gait["dq0"]]
+    hs = w.hybrid_system()
+    hs.return_map(x0)                              # compile / warm
+    model, out = w.model, w.outputs
+
+    def ours():
+        d, V = hzd.restricted_map(model, out)
+        return d * d * 300.0 - V
+    ours()
+    t_ours = _best(ours, repeat=repeat, number=20)
+    t_full = _best(lambda: hs.return_map(x0), repeat=repeat, number=3)
+    return _entry("hzd_map_dof5", t_ours, "full-order return map (RK4, 1 ms)", t_full,
+                  "ours: delta_zero and V_zero from the coefficients, then rho once")
+
+
+BENCHMARKS += [bench_hzd_map_dof5]
