@@ -8,6 +8,7 @@
 
 ``build(name)`` gives a ready :class:`~biped_course.sim.walker.Walker`, ``walk(name,
 steps)`` walks it, ``find_gait(name)`` reproduces the search behind a gait, and
+``optimize(name, speed=...)`` optimizes an HZD gait (:mod:`.optimizer`), and
 ``register(WalkerSpec(...))`` adds a walker (see the README, "Add a walker").
 
 May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
@@ -17,6 +18,7 @@ from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_
                        names, on_constraints, register, spec, unregister, walk)
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
 from . import walk3_hzd, rabbit5_hzd  # noqa: E402,F401
+from .optimizer import optimize  # noqa: E402
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
-           "names", "on_constraints", "register", "spec", "unregister", "walk"]
+           "names", "on_constraints", "optimize", "register", "spec", "unregister", "walk"]
