@@ -1,4 +1,4 @@
-"""Command line: ``python -m biped_course {generate,design,walk,limit-cycle,bench} ...``.
+"""Command line: ``python -m biped_course {generate,design,walk,limit-cycle,optimize,bench} ...``.
 
 The walkers and output families offered come from the registries
 (:mod:`biped_course.gait`, :class:`~biped_course.control.outputs.OutputFamily`).
@@ -84,6 +84,23 @@ def build_parser():
                     help="a walker by name (default: the dof's default physical walker)")
     lc.add_argument("--warmup", type=int, default=20)
     lc.add_argument("--json", action="store_true")
+
+    o = sub.add_parser("optimize", help="optimize an HZD gait for a speed (SLSQP on the "
+                                         "hybrid zero dynamics)")
+    o.add_argument("--dof", type=int, default=5, choices=[3, 5])
+    o.add_argument("--gait", help="the HZD walker to start from (default: walk3_hzd for "
+                                  "dof 3, rabbit5_hzd for dof 5)")
+    o.add_argument("--speed", type=float, default=0.75, help="walking speed [m/s]")
+    o.add_argument("--mu", type=float, default=0.6, help="friction coefficient")
+    o.add_argument("--u-limit", type=float, default=150.0, dest="u_limit",
+                   help="torque limit [N m]")
+    o.add_argument("--clearance", type=float, default=0.02,
+                   help="swing-foot clearance mid-step [m]")
+    o.add_argument("--maxiter", type=int, default=60)
+    o.add_argument("--verify", type=int, default=0, metavar="STEPS",
+                   help="also walk this many steps in the simulator (RK4)")
+    o.add_argument("--progress", action="store_true", help="one line per iteration (stderr)")
+    o.add_argument("--json", action="store_true")
 
     c = sub.add_parser("cache", help="show (--info) or empty (--clear) the model cache")
     grp = c.add_mutually_exclusive_group()
@@ -197,6 +214,45 @@ def main(argv=None):
         return 130
 
 
+def _optimize(args):
+    """The ``optimize`` command: the gait, its numbers, and full-order eigenvalues."""
+    import time
+
+    from .sim.poincare import fixed_point
+    for flag, v, lo in (("--speed", args.speed, 0.0), ("--mu", args.mu, 0.0),
+                        ("--u-limit", args.u_limit, 0.0)):
+        if not np.isfinite(v) or v <= lo:
+            raise SystemExit2(f"{flag} {v:g}: must be a positive number")
+    if not np.isfinite(args.clearance) or args.clearance < 0:
+        raise SystemExit2(f"--clearance {args.clearance:g}: must be >= 0")
+    if args.maxiter < 1 or args.verify < 0:
+        raise SystemExit2("--maxiter must be >= 1 and --verify >= 0")
+    name = args.gait or {3: "walk3_hzd", 5: "rabbit5_hzd"}[args.dof]
+    if gaits.spec(name).dof != args.dof:
+        raise SystemExit2(f"--gait {name} is a dof-{gaits.spec(name).dof} walker, not "
+                          f"dof {args.dof}")
+    t0 = time.perf_counter()
+    r = gaits.optimize(name, speed=args.speed, maxiter=args.maxiter, progress=args.progress,
+                       limits={"mu": args.mu, "u_limit": args.u_limit,
+                               "clearance": args.clearance})
+    wk = gaits.build(r["gait"])
+    x = np.r_[wk.gait["q0"], wk.gait["dq0"]]
+    fp = fixed_point(wk.hybrid_system(), x)
+    out = {"gait": r["gait"], "speed": r["speed"], "cost": r["cost"], "cot": r["cot"],
+           "peak_torque": r["peak_torque"], "delta_zero_sq": r["delta_zero_sq"],
+           "eigenvalues_abs": sorted(np.abs(fp.eigenvalues).tolist(), reverse=True),
+           "friction_ratio_max": max(r["friction_ratio_max"], r["impact_friction"]),
+           "normal_force_min": r["normal_force_min"], "clearance_min": r["clearance_min"],
+           "feasible": r["feasible"], "message": r["message"],
+           "iterations": r["iterations"], "limits": r["limits"]}
+    if args.verify:
+        res = wk.walk(args.verify, wk.gait["q0"], wk.gait["dq0"], progress=False)
+        out["verify"] = {"steps": res.n_steps, "stop_reason": res.stop_reason,
+                         "speed": res.speed}
+    out["wall_s"] = time.perf_counter() - t0
+    return out
+
+
 def _run(args):
     if args.command == "generate":
         from .model.symbolic import derive
@@ -247,6 +303,8 @@ def _run(args):
                "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
                "newton_iterations": fp.iterations, "residual": fp.residual}
         _emit(out, args.json)
+    elif args.command == "optimize":
+        _emit(_optimize(args), args.json)
     elif args.command == "cache":
         from .model import codegen
         if args.clear:

@@ -1,0 +1,155 @@
+"""Hybrid zero dynamics: invariance, the 1-D map against the full-order Poincare map,
+HZD walkers, ground reaction forces, the gait optimizer and its command line."""
+import json
+
+import numpy as np
+import pytest
+
+from biped_course import cli, gait
+from biped_course.control import hzd
+from biped_course.model.forces import ground_reaction, ground_reaction_momentum
+from biped_course.sim.analysis import walk_forces
+from biped_course.sim.poincare import fixed_point
+
+HZD = ["walk3_hzd", "rabbit5_hzd"]
+
+
+@pytest.fixture(scope="module")
+def walks():
+    """Ten steps of each HZD gait from its HZD fixed point (RK4, Ts = 1 ms and 0.5 ms)."""
+    out = {}
+    for name in HZD:
+        w = gait.build(name)
+        out[name] = (w, w.walk(10, w.gait["q0"], w.gait["dq0"], progress=False),
+                     w.walk(4, w.gait["q0"], w.gait["dq0"], Ts=5e-4, progress=False))
+    return out
+
+
+@pytest.mark.parametrize("name", HZD)
+def test_constraints_are_impact_invariant(name, walks):
+    w, r, r_fine = walks[name]
+    assert max(hzd.invariance_error(w.model, w.outputs)) < 1e-12
+    base = gait.build(name.removesuffix("_hzd"))        # the old gait is not invariant
+    assert hzd.invariance_error(base.model, base.outputs)[1] > 0.1
+    for res, tol in ((r, 1e-8 if name == "walk3_hzd" else 2e-8), (r_fine, 1e-8)):
+        assert res.n_steps == len(res.steps)
+        starts = [np.flatnonzero(res.step == s.index)[0] for s in res.steps[1:]]
+        assert np.abs(res.y[starts]).max() <= tol
+        assert np.abs(res.dy[starts]).max() <= tol
+
+
+@pytest.mark.parametrize("name", HZD)
+def test_no_torque_spike_after_impact(name, walks):
+    w, r, _ = walks[name]
+    a = walk_forces(r)
+    assert a["spike_ratio"].max() <= 1.5
+    assert a["normal_force_min"] > 0 and a["friction_ratio_max"] < 0.6
+    assert a["liftoff_min"] > 0 and a["impact_friction_max"] < 0.6
+
+
+@pytest.mark.parametrize("name", HZD)
+def test_restricted_map_matches_full_order_poincare(name, walks):
+    w, r, _ = walks[name]
+    zd = hzd.zero_dynamics(w.model, w.outputs)
+    assert zd.exists and zd.stable and zd.margin > 0
+    d, V = hzd.restricted_map(w.model, w.outputs)
+    assert d == pytest.approx(zd.delta_zero, rel=1e-12)
+    assert V == pytest.approx(zd.V_zero, rel=1e-6)
+    assert zd.rho(zd.zeta_star) == pytest.approx(zd.zeta_star, rel=1e-12)
+    fp = fixed_point(w.hybrid_system(), r.x_final)
+    ev = np.sort(np.abs(fp.eigenvalues))[::-1]
+    assert abs(ev[0] - zd.delta_zero_sq) < 1e-3
+    assert ev[1] < 0.05                                  # fast output dynamics
+    o = zd.orbit()
+    assert o["period"] == pytest.approx(fp.period, rel=1e-4)
+    assert o["speed"] == pytest.approx(fp.speed, rel=1e-4)
+    assert np.abs(fp.x - zd.state()).max() < 1e-6
+
+
+def test_sigma_is_the_angular_momentum_about_the_stance_foot(walks):
+    w, r, _ = walks["rabbit5_hzd"]
+    n = w.model.dof
+    for k in (0, 100, 300):
+        q, dq = r.q[k], r.dq[k]
+        assert w.model.D(q)[n - 1] @ dq == pytest.approx(-w.model.angular_momentum(q, dq),
+                                                         rel=1e-10)
+
+
+def test_hzd_torques_match_the_simulation(walks):
+    w, r, _ = walks["rabbit5_hzd"]
+    zd = hzd.zero_dynamics(w.model, w.outputs)
+    tq = hzd.hzd_torques(w.model, w.outputs, zd)
+    first = np.flatnonzero(r.step == 5)[0]
+    assert np.abs(tq["u"][0] - r.M[first]).max() < 1e-4
+
+
+@pytest.mark.parametrize("name", HZD)
+def test_hzd_gaits_walk_100_steps(name):
+    w = gait.build(name)
+    r = w.walk(100, w.gait["q0"], w.gait["dq0"], progress=False, keep_every=50)
+    assert r.n_steps == 100
+
+
+def test_ground_reaction_two_ways(walks):
+    w, r, _ = walks["rabbit5_hzd"]
+    m = w.model
+    for k in range(0, len(r.t), 97):
+        ddq = m.accel(r.q[k], r.dq[k], r.u[k])
+        F1 = ground_reaction(m, r.q[k], r.dq[k], ddq)
+        F2 = ground_reaction_momentum(m, r.q[k], r.dq[k], ddq)
+        assert np.abs(F1 - F2).max() < 1e-5 * m.total_mass * 9.81
+    q = np.array(r.q[0])                                  # standing still: the weight
+    assert ground_reaction(m, q, 0 * q, 0 * q) == pytest.approx([0, m.total_mass * 9.81])
+
+
+def test_invariant_outputs_refuse_a_step_off_the_ground():
+    w = gait.build("rabbit5")
+    out = w.outputs.copy()
+    out.alpha[2, -1] = 0.3                                # swing knee bent at s = 1
+    with pytest.raises(Exception, match="above the ground|below"):
+        hzd.invariant_outputs(w.model, out)
+
+
+@pytest.fixture(scope="module")
+def optimized():
+    return gait.optimize("rabbit5_hzd", speed=0.6, progress=False)
+
+
+@pytest.mark.slow
+def test_optimizer_meets_its_constraints(optimized):
+    r = optimized
+    lim = r["limits"]
+    assert r["feasible"]
+    assert abs(r["speed"] / 0.6 - 1) <= 0.01
+    assert 0 < r["delta_zero_sq"] < 1
+    assert r["friction_ratio_max"] <= lim["mu"] + 1e-6
+    assert r["impact_friction"] <= lim["mu"]
+    assert r["normal_force_min"] > 0 and r["liftoff"] > 0
+    assert r["clearance_min"] >= lim["clearance"] - 1e-6
+    assert r["peak_torque"] <= lim["u_limit"]
+    assert r["wall_s"] < 120
+    w = gait.build(r["gait"])
+    assert max(hzd.invariance_error(w.model, w.outputs)) < 1e-12
+    res = w.walk(100, w.gait["q0"], w.gait["dq0"], progress=False, keep_every=50)
+    assert res.n_steps == 100 and res.speed == pytest.approx(0.6, rel=0.01)
+    res = w.walk(100, w.gait["q0"], w.gait["dq0"], method="RK45", progress=False,
+                 keep_every=50)
+    assert res.n_steps == 100 and res.speed == pytest.approx(0.6, rel=0.01)
+
+
+@pytest.mark.slow
+def test_cli_optimize_contract(capsys):
+    assert cli.main(["optimize", "--dof", "5", "--speed", "0.7", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for k in ("gait", "speed", "cost", "peak_torque", "delta_zero_sq", "eigenvalues_abs",
+              "friction_ratio_max", "normal_force_min", "clearance_min", "wall_s"):
+        assert k in out
+    assert out["speed"] == pytest.approx(0.7, rel=0.01)
+    assert abs(out["eigenvalues_abs"][0] - out["delta_zero_sq"]) < 1e-3
+    gait.build(out["gait"])
+    assert cli.main(["optimize", "--speed", "-1", "--json"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--speed" in err
+    with pytest.raises(SystemExit) as exc:
+        cli.main(["optimize", "--bogus"])
+    assert exc.value.code == 2
