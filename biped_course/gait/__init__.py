@@ -2,10 +2,13 @@
 
 * :mod:`.walk3` -- the three-link biped with torso on Bezier virtual constraints;
 * :mod:`.rabbit5` -- RABBIT, five links, knee bent mid-swing;
+* :mod:`.walk3_hzd`, :mod:`.rabbit5_hzd` -- the same on hybrid-invariant constraints
+  (hybrid zero dynamics, :mod:`biped_course.control.hzd`);
 * :mod:`.thesis3`, :mod:`.thesis5` -- the thesis's own settings (2.113), (2.116).
 
 ``build(name)`` gives a ready :class:`~biped_course.sim.walker.Walker`, ``walk(name,
 steps)`` walks it, ``find_gait(name)`` reproduces the search behind a gait, and
+``optimize(name, speed=...)`` optimizes an HZD gait (:mod:`.optimizer`), and
 ``register(WalkerSpec(...))`` adds a walker (see the README, "Add a walker").
 :mod:`.losses` walks a gait with joint damping: ``cost_of_transport``,
 ``peak_torque``, ``damping_walk``, ``damping_sweep``, ``largest_damping``.
@@ -18,7 +21,9 @@ from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
 from .losses import (cost_of_transport, damping_sweep, damping_walk, largest_damping,  # noqa: E402
                      peak_torque)
+from . import walk3_hzd, rabbit5_hzd  # noqa: E402,F401
+from .optimizer import optimize  # noqa: E402
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
-           "names", "on_constraints", "register", "spec", "unregister", "walk",
+           "names", "on_constraints", "optimize", "register", "spec", "unregister", "walk",
            "cost_of_transport", "damping_sweep", "damping_walk", "largest_damping", "peak_torque"]
