@@ -523,8 +523,10 @@ def _api_setup():
 
 
 def bench_api_dh_dof5():
-    """D(q) and h(q, dq) of RABBIT from Python: ``FastModel`` against Pinocchio's
-    ``crba`` + ``nonLinearEffects`` (or the validated NumericModel without Pinocchio).
+    """Time D(q) and h(q, dq) of RABBIT from Python.
+
+    ``FastModel`` against Pinocchio's ``crba`` + ``nonLinearEffects`` (or the
+    validated NumericModel without Pinocchio).
 
     Returns
     -------
@@ -552,8 +554,10 @@ def bench_api_accel_dof5():
 
 
 def bench_api_energy_dof5():
-    """Total energy of RABBIT: ``FastModel.energy`` against Pinocchio's
-    ``computeKineticEnergy`` + ``computePotentialEnergy``.
+    """Time the total energy of RABBIT.
+
+    ``FastModel.energy`` against Pinocchio's ``computeKineticEnergy`` +
+    ``computePotentialEnergy``.
 
     Returns
     -------

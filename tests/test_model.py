@@ -502,3 +502,23 @@ def test_latex_export_has_every_matrix():
     doc = sym.latex_document()
     for k, v in tex.items():
         assert f"\\[ {k} = {v} \\]" in doc, k
+
+
+def test_rabbit_agrees_with_pinocchio(rng):
+    """An independent rigid-body library: Pinocchio's crba and nonLinearEffects on
+    RABBIT built as a tree of revolute joints give our D and h (relative coordinates)."""
+    pin = pytest.importorskip("pinocchio")
+    from biped_course.bench import rabbit_pinocchio
+    num = bc.numeric_model(5, coords="relative")
+    model = rabbit_pinocchio(num.params)
+    data = model.createData()
+    for _ in range(5):
+        q, dq = rng.normal(size=5) * 2, rng.normal(size=5)
+        M = pin.crba(model, data, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        np.testing.assert_allclose(M, num.D(q), atol=1e-12, err_msg="D vs Pinocchio's crba")
+        np.testing.assert_allclose(pin.nonLinearEffects(model, data, q, dq), num.h(q, dq),
+                                   atol=1e-11, err_msg="h vs Pinocchio's nonLinearEffects")
+        tau = np.r_[0.0, rng.normal(size=4)]
+        np.testing.assert_allclose(pin.aba(model, data, q, dq, tau),
+                                   np.linalg.solve(num.D(q), tau - num.h(q, dq)), atol=1e-10)

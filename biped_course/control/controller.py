@@ -192,8 +192,9 @@ class Controller:
         return self._pass(np.asarray(q, float), np.asarray(dq, float), t, v)[1:5]
 
     def flow(self, t, x, out=None):
-        """dx/dt of the controlled swing phase, in numpy (what the compiled kernel's
-        ``flow`` computes).
+        """Evaluate dx/dt of the controlled swing phase in numpy.
+
+        The same closed loop as the compiled kernel's ``flow``.
 
         Parameters
         ----------

@@ -17,7 +17,8 @@ May import: :mod:`biped_course.errors`, :mod:`~biped_course.model`,
 :mod:`~biped_course.control` and :mod:`~biped_course.sim`.
 """
 from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_gait, gait,
-                       names, on_constraints, register, spec, unregister, walk)
+                       names, on_constraints, register, spec, system_factory, unregister,
+                       walk)
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
 from .losses import (cost_of_transport, damping_sweep, damping_walk, largest_damping,  # noqa: E402
                      peak_torque)
@@ -25,5 +26,6 @@ from . import walk3_hzd, rabbit5_hzd  # noqa: E402,F401
 from .optimizer import optimize  # noqa: E402
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",
-           "names", "on_constraints", "optimize", "register", "spec", "unregister", "walk",
+           "names", "on_constraints", "optimize", "register", "spec", "system_factory",
+           "unregister", "walk",
            "cost_of_transport", "damping_sweep", "damping_walk", "largest_damping", "peak_torque"]

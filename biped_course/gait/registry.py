@@ -417,13 +417,58 @@ def clearance(model, out, x_dead=0.0, samples=41):
     return (float(inner[:, 2].min()) if len(inner) else float("inf")), prof
 
 
-def find_gait(walker, values=None, warmup=20, **design):
+def _walker_system(gait_data):
+    return build(gait_data).hybrid_system()
+
+
+def system_factory(name_or_gait, **changes):
+    """Make a picklable zero-argument callable that builds a walker's hybrid system.
+
+    For sweeps that run in other processes (:func:`~biped_course.sim.poincare.basin`).
+
+    Parameters
+    ----------
+    name_or_gait : str or dict
+        A registered walker, or gait data.
+    **changes
+        Gait entries changed (as :func:`build` takes them).
+
+    Returns
+    -------
+    functools.partial
+        Calling it returns ``build(...).hybrid_system()``.
+    """
+    import functools
+    g = gait(name_or_gait) if isinstance(name_or_gait, str) else copy.deepcopy(name_or_gait)
+    g.update(changes)
+    return functools.partial(_walker_system, g)
+
+
+def _search_case(g, key, value, warmup):
+    """One row of :func:`find_gait`: the gait data ``g`` walked and analysed."""
+    from ..sim.poincare import fixed_point
+    w = build(g)
+    low, _ = clearance(w.model, w.outputs, w.x_dead)
+    row = {key: float(value), "clearance": low}
+    r = w.walk(warmup, g["q0"], g["dq0"], progress=False)
+    row["walked"] = r.n_steps
+    if r.n_steps == warmup and low > -1e-9:
+        fp = fixed_point(w.hybrid_system(), r.x_final)
+        row.update(fixed_point=fp.x, eigenvalues=fp.eigenvalues,
+                   spectral_radius=fp.spectral_radius, period=fp.period, speed=fp.speed)
+    return row
+
+
+def find_gait(walker, values=None, warmup=20, executor=None, **design):
     """Reproduce the search behind a walker's gait (``walk3``, ``rabbit5``).
 
     For each value of the scanned design parameter (the walker's ``search["scan"]``,
     the torso lean for both): build the outputs, check the swing foot clears the
     ground, walk ``warmup`` steps from a post-impact state on the constraints, then
-    find the period-one fixed point by Newton on the return map.
+    find the period-one fixed point by Newton on the return map.  The values are
+    independent: ``executor`` runs them in parallel
+    (:func:`~biped_course.sim.sweep.sweep`: None for the local cores, a Dask client
+    for a cluster), with the same rows as the serial scan.
 
     Parameters
     ----------
@@ -433,6 +478,8 @@ def find_gait(walker, values=None, warmup=20, **design):
         The values scanned (default: the walker's ``search["values"]``).
     warmup : int
         Steps walked before Newton.
+    executor : None, "serial", int, Executor or dask Client, optional
+        Where the values run; default the local cores (one value runs here).
     **design
         Other design parameters changed.
 
@@ -448,24 +495,13 @@ def find_gait(walker, values=None, warmup=20, **design):
     WalkerError
         For an unknown walker, or one without a gait search.
     """
-    from ..sim.poincare import fixed_point
+    from ..sim.sweep import sweep
     name = default_walker(walker) if isinstance(walker, (int, np.integer)) else walker
     sp_ = spec(name)
     key = sp_.search.get("scan")
     if key is None:
         raise WalkerError(f"walker {name!r} has no gait search (search['scan'])")
     values = sp_.search.get("values") if values is None else values
-    results = []
-    for v in values:
-        g = sp_.gait(**{**design, key: float(v)})
-        w = build(g)
-        low, _ = clearance(w.model, w.outputs, w.x_dead)
-        row = {key: float(v), "clearance": low}
-        r = w.walk(warmup, g["q0"], g["dq0"], progress=False)
-        row["walked"] = r.n_steps
-        if r.n_steps == warmup and low > -1e-9:
-            fp = fixed_point(w.hybrid_system(), r.x_final)
-            row.update(fixed_point=fp.x, eigenvalues=fp.eigenvalues,
-                       spectral_radius=fp.spectral_radius, period=fp.period, speed=fp.speed)
-        results.append(row)
+    cases = [(sp_.gait(**{**design, key: float(v)}), key, v, warmup) for v in values]
+    results = sweep(_search_case, cases, executor=executor, desc="gait search")
     return sorted(results, key=lambda r: r.get("spectral_radius", np.inf))

@@ -64,8 +64,9 @@ def _paths():
 
 
 def kernel():
-    """The kernel module (compiled on first call of each function), wrapped so that a
-    broken numba cache is recompiled (:class:`SafeKernel`).
+    """Load the kernel module (each function compiled on its first call).
+
+    It is wrapped so that a broken numba cache is recompiled (:class:`SafeKernel`).
 
     Returns
     -------
@@ -139,8 +140,9 @@ def _spawn_compile():
 
 
 def compile_now():
-    """Compile every kernel function for the argument types the walker passes, then
-    write the marker that :func:`is_ready` looks for.
+    """Compile every kernel function for the argument types the walker passes.
+
+    Then write the marker that :func:`is_ready` looks for.
 
     Returns
     -------

@@ -179,25 +179,27 @@ def iterate(system, x0, steps, **phase_kw):
     return np.array(xs)
 
 
-def _basin_worker(args):
-    system_factory, x, steps, tol, x_star, phase_kw = args
+def _basin_case(system_factory, x, steps, tol, x_star, phase_kw):
+    """One cell of a basin: does the walker started at x come back to x*?"""
     system = system_factory()
     xs = iterate(system, x, steps, **phase_kw)
-    return len(xs) - 1 == steps and float(np.abs(xs[-1] - x_star).max()) < tol
+    return bool(len(xs) - 1 == steps and float(np.abs(xs[-1] - x_star).max()) < tol)
 
 
 def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
-          processes=None, **phase_kw):
+          processes=None, executor=None, progress=None, **phase_kw):
     """Basin of attraction on a grid of perturbations x* + a1 d1 + a2 d2.
 
-    ``system_factory``: a picklable zero-argument callable that builds the system in a
-    worker process; ``directions``: two vectors; ``amplitudes``: two 1-D grids.  Runs
-    on the local cores with multiprocessing.
+    Every cell is an independent simulation, run by :func:`~biped_course.sim.sweep.sweep`:
+    on the local cores by default, in this process, or on any executor -- a Dask
+    cluster's included (``executor=dask.distributed.Client(...)``).  The result is the
+    same wherever it runs.
 
     Parameters
     ----------
     system_factory : callable
-        Picklable, no arguments; builds the system in a worker process.
+        Picklable, no arguments; builds the system in a worker process (e.g.
+        ``gait.system_factory("walk3")``).
     x_star : ndarray, shape (n,)
         The fixed point.
     directions : pair of array_like
@@ -209,7 +211,13 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
     tol : float, optional
         How close to x* counts as returned.
     processes : int, optional
-        Worker processes; default min(cores, 2); 1 runs in this process.
+        Local worker processes (1: this process); kept for older calls, ``executor``
+        says the same and more.
+    executor : None, "serial", int, Executor or dask Client, optional
+        Where to run (:func:`~biped_course.sim.sweep.resolve_executor`); default the
+        local cores.
+    progress : bool, optional
+        A progress bar (default: for grids of more than 20 cells).
     **phase_kw
         Integrator settings (method, Ts, rtol, atol).
 
@@ -218,15 +226,12 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
     ndarray of bool, shape (len(a1), len(a2))
         True where the walker returned to x* within ``steps`` steps.
     """
-    import multiprocessing as mp
+    from .sweep import sweep
     d1, d2 = (np.asarray(d, float) for d in directions)
     a1, a2 = (np.asarray(a, float) for a in amplitudes)
-    jobs = [(system_factory, x_star + u * d1 + v * d2, steps, tol, x_star, phase_kw)
-            for u in a1 for v in a2]
-    processes = processes or min(mp.cpu_count(), 2)
-    if processes > 1:
-        with mp.get_context("fork").Pool(processes) as pool:
-            out = pool.map(_basin_worker, jobs)
-    else:
-        out = [_basin_worker(j) for j in jobs]
+    cases = [(system_factory, x_star + u * d1 + v * d2, steps, tol, x_star, phase_kw)
+             for u in a1 for v in a2]
+    if executor is None and processes is not None:
+        executor = processes
+    out = sweep(_basin_case, cases, executor=executor, progress=progress, desc="basin")
     return np.array(out).reshape(len(a1), len(a2))

@@ -1,0 +1,105 @@
+"""Sweeps on any executor (serial, local processes, a Dask cluster) give the serial
+result; the cold start walks at once and the compiled kernel takes over later."""
+import json
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from biped_course import errors, gait
+from biped_course.sim import poincare
+from biped_course.sim.sweep import resolve_executor, sweep
+
+
+@pytest.fixture(scope="module")
+def walk3_cycle():
+    w = gait.build("walk3")
+    r = w.walk(20, w.gait["q0"], w.gait["dq0"])
+    fp = poincare.fixed_point(w.hybrid_system(), r.x_final)
+    n = w.model.dof
+    d1 = np.zeros(2 * n)
+    d1[n + 2] = 1.0                       # the torso's rate
+    d2 = np.zeros(2 * n)
+    d2[n] = 1.0                           # the stance leg's rate
+    return fp.x, (d1, d2)
+
+
+def basin_args(walk3_cycle):
+    x_star, dirs = walk3_cycle
+    return (gait.system_factory("walk3"), x_star, dirs, ([-0.5, 0.0, 2.0], [-3.0, 0.0, 0.4]))
+
+
+def test_basin_is_the_same_serial_and_on_local_processes(walk3_cycle):
+    args = basin_args(walk3_cycle)
+    serial = poincare.basin(*args, steps=6, tol=5e-2, executor="serial")
+    local = poincare.basin(*args, steps=6, tol=5e-2)                 # the default
+    assert serial.shape == (3, 3) and serial[1, 1]                 # x* itself comes back
+    assert not serial.all()                                        # a big push does not
+    np.testing.assert_array_equal(local, serial)
+    threads = poincare.basin(*args, steps=6, tol=5e-2, executor=ThreadPoolExecutor(2))
+    np.testing.assert_array_equal(threads, serial)
+
+
+def test_basin_on_a_dask_cluster_equals_serial(walk3_cycle):
+    distributed = pytest.importorskip("distributed")
+    args = basin_args(walk3_cycle)
+    serial = poincare.basin(*args, steps=6, tol=5e-2, executor="serial")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = poincare.basin(*args, steps=6, tol=5e-2, executor=client)
+        rows = gait.find_gait("walk3", values=[0.2, 0.25], warmup=8, executor=client)
+    np.testing.assert_array_equal(on_dask, serial)
+    ref = gait.find_gait("walk3", values=[0.2, 0.25], warmup=8, executor="serial")
+    assert [r["torso"] for r in rows] == [r["torso"] for r in ref]
+    for a, b in zip(rows, ref):
+        np.testing.assert_allclose(a["fixed_point"], b["fixed_point"], rtol=0, atol=1e-12)
+        assert a["period"] == b["period"]
+
+
+def test_sweep_chunks_and_keeps_order():
+    out = sweep(divmod, [(i, 7) for i in range(50)], executor=ThreadPoolExecutor(3),
+                chunksize=4, progress=False)
+    assert out == [divmod(i, 7) for i in range(50)]
+
+
+@pytest.mark.parametrize("bad", ["dask", 0.5, -2, object()])
+def test_sweep_rejects_what_is_not_an_executor(bad):
+    with pytest.raises(errors.SimulationError, match="executor="):
+        resolve_executor(bad)
+
+
+def test_cold_start_walks_at_once_and_the_kernel_takes_over(tmp_path):
+    """An empty cache, the default kernel mode: the first walk runs the numpy closed
+    loop while the kernel compiles in the background; once it is ready the same walk
+    runs compiled and gives the same steps."""
+    env = {**os.environ, "BIPED_COURSE_CACHE": str(tmp_path), "BIPED_COURSE_KERNEL": "auto"}
+    env.pop("BIPED_COURSE_NO_NUMBA", None)
+    code = ("import json, biped_course as bc\n"
+            "from biped_course import gait\n"
+            "w = gait.build('walk3'); r = w.walk(3, w.gait['q0'], w.gait['dq0'])\n"
+            "print(json.dumps({'compiled': w.compiled, 'x': r.x_final.tolist(),"
+            " 'T': r.step_times.tolist()}))\n")
+    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                           text=True, timeout=120)
+    assert first.returncode == 0, first.stderr
+    a = json.loads(first.stdout)
+    assert a["compiled"] is False                      # walked without waiting
+    ready = list((tmp_path / "kernels").glob("*.ready"))
+    for _ in range(360):                               # the background compile
+        ready = list((tmp_path / "kernels").glob("*.ready"))
+        if ready:
+            break
+        time.sleep(0.5)
+    assert ready, "the background compile did not finish in 3 minutes"
+    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                            text=True, timeout=120)
+    assert second.returncode == 0, second.stderr
+    b = json.loads(second.stdout)
+    assert b["compiled"] is True
+    np.testing.assert_allclose(b["T"], a["T"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b["x"], a["x"], rtol=0, atol=1e-8)
