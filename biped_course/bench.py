@@ -406,6 +406,18 @@ def _cold_walk(dof):
     return cold
 
 
+def _cold_entry(dof, name):
+    from .gait import build
+    cold = _cold_walk(dof)
+    _compiled()
+    w = build(name)
+    w.walk(2, w.gait["q0"], w.gait["dq0"])
+    warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
+    return _entry(f"cold_walk10_dof{dof}", cold, f"warm walk10_dof{dof}", warm,
+                  "fresh process, empty cache: imports, derive, codegen and the numpy "
+                  "closed loop while the kernel compiles in the background")
+
+
 def bench_cold_walk10_dof3():
     """The first 10-step walk of walk3 on a fresh machine, against the warm one.
 
@@ -417,15 +429,7 @@ def bench_cold_walk10_dof3():
     dict
         The benchmark entry (see :func:`bench_walk10_dof3`).
     """
-    from .gait import build
-    cold = _cold_walk(3)
-    _compiled()
-    w = build("walk3")
-    w.walk(2, w.gait["q0"], w.gait["dq0"])
-    warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
-    return _entry("cold_walk10_dof3", cold, "warm walk10_dof3", warm,
-                  "fresh process, empty cache: imports, derive, codegen and the numpy "
-                  "closed loop while the kernel compiles in the background")
+    return _cold_entry(3, "walk3")
 
 
 def bench_cold_walk10_dof5():
@@ -436,14 +440,7 @@ def bench_cold_walk10_dof5():
     dict
         The benchmark entry (see :func:`bench_cold_walk10_dof3`).
     """
-    from .gait import build
-    cold = _cold_walk(5)
-    _compiled()
-    w = build("rabbit5")
-    w.walk(2, w.gait["q0"], w.gait["dq0"])
-    warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
-    return _entry("cold_walk10_dof5", cold, "warm walk10_dof5", warm,
-                  "fresh process, empty cache (see cold_walk10_dof3)")
+    return _cold_entry(5, "rabbit5")
 
 
 BENCHMARKS += [bench_cold_walk10_dof3, bench_cold_walk10_dof5]
@@ -620,3 +617,117 @@ def bench_hzd_map_dof5(repeat=5):
 
 
 BENCHMARKS += [bench_hzd_map_dof5]
+
+
+# ---------------------------------------------------------------------------
+# sweeps: serial, local processes, a local Dask cluster
+# ---------------------------------------------------------------------------
+def _basin_grid(n=15, steps=10):
+    from .gait import build, system_factory
+    from .sim.poincare import fixed_point
+    _compiled()
+    w = build("walk3")
+    r = w.walk(20, w.gait["q0"], w.gait["dq0"])
+    x = fixed_point(w.hybrid_system(), r.x_final).x
+    d1, d2 = np.zeros(6), np.zeros(6)
+    d1[5], d2[3] = 1.0, 1.0
+    return (system_factory("walk3"), x, (d1, d2),
+            (np.linspace(-0.6, 2.2, n), np.linspace(-3.5, 0.5, n))), steps
+
+
+_SERIAL_BASIN = {}
+
+
+def _basin_time(executor, n=15, steps=10):
+    """Seconds and cells of the benchmark basin on ``executor`` (the serial run is made
+    once per process and shared by the three basin entries)."""
+    from .sim.poincare import basin
+    if executor == "serial" and (n, steps) in _SERIAL_BASIN:
+        return _SERIAL_BASIN[n, steps]
+    args, steps = _basin_grid(n, steps)
+    t = time.perf_counter()
+    B = basin(*args, steps=steps, tol=5e-2, executor=executor, progress=False)
+    res = time.perf_counter() - t, B
+    if executor == "serial":
+        _SERIAL_BASIN[n, steps] = res
+    return res
+
+
+def bench_basin_serial(n=15, steps=10):
+    """A 15 x 15 basin of walk3 (10 steps a cell) in this process.
+
+    Parameters
+    ----------
+    n : int, optional
+        Grid points per direction.
+    steps : int, optional
+        Steps walked from each cell.
+
+    Returns
+    -------
+    dict
+        The entry: seconds, and per cell in the note; its own baseline (ratio 1).
+    """
+    t, B = _basin_time("serial", n, steps)
+    return _entry("basin_serial", t, "itself", t,
+                  f"{n} x {n} cells, {steps} steps each: {t / n / n * 1e3:.1f} ms a cell, "
+                  f"{int(B.sum())} cells come back")
+
+
+def bench_basin_local(n=15, steps=10):
+    """The same basin on a process pool over the local cores, against serial.
+
+    Parameters
+    ----------
+    n : int, optional
+        Grid points per direction.
+    steps : int, optional
+        Steps walked from each cell.
+
+    Returns
+    -------
+    dict
+        The entry: ours the process pool, baseline the serial run.
+    """
+    ts, Bs = _basin_time("serial", n, steps)
+    tl, Bl = _basin_time(None, n, steps)
+    same = bool((Bs == Bl).all())
+    return _entry("basin_local", tl, "serial", ts,
+                  f"{os.cpu_count()} local processes; same cells as serial: {same}")
+
+
+def bench_basin_dask_local(n=15, steps=10):
+    """The same basin on a local Dask cluster (2 worker processes), against serial.
+
+    Parameters
+    ----------
+    n : int, optional
+        Grid points per direction.
+    steps : int, optional
+        Steps walked from each cell.
+
+    Returns
+    -------
+    dict
+        The entry: ours the Dask cluster (its start-up excluded, reported in the note),
+        baseline the serial run.
+    """
+    ts, Bs = _basin_time("serial", n, steps)
+    try:
+        import distributed
+    except ImportError:
+        return _entry("basin_dask_local", ts, "serial (dask not installed)", ts, "")
+    t0 = time.perf_counter()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        start = time.perf_counter() - t0
+        client.run(_compiled)                     # workers load the kernel once
+        td, Bd = _basin_time(client, n, steps)
+    same = bool((Bs == Bd).all())
+    return _entry("basin_dask_local", td, "serial", ts,
+                  f"LocalCluster, 2 worker processes (start-up {start:.1f} s, not counted); "
+                  f"same cells as serial: {same}")
+
+
+BENCHMARKS += [bench_basin_serial, bench_basin_local, bench_basin_dask_local]

@@ -153,3 +153,25 @@ def test_cli_optimize_contract(capsys):
     with pytest.raises(SystemExit) as exc:
         cli.main(["optimize", "--bogus"])
     assert exc.value.code == 2
+
+
+@pytest.mark.parametrize("name,speed", [("rabbit5_v050", 0.5), ("rabbit5_v075", 0.75),
+                                        ("rabbit5_v100", 1.0)])
+def test_stored_optimized_gaits_walk_at_their_speed(name, speed):
+    """The registered optimized gaits (what the dashboard and CLI offer) are invariant,
+    walk 100 steps, and at the speed they were optimized for."""
+    w = gait.build(name)
+    assert max(hzd.invariance_error(w.model, w.outputs)) < 1e-10
+    res = w.walk(100, w.gait["q0"], w.gait["dq0"], progress=False, keep_every=50)
+    assert res.n_steps == 100, res.stop_reason
+    assert res.speed == pytest.approx(speed, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_stored_optimized_gait_is_what_the_optimizer_gives():
+    from biped_course.gait.rabbit5_optimized import OPTIMIZED
+    r = gait.optimize("rabbit5_hzd", speed=0.75, progress=False)
+    stored = OPTIMIZED["rabbit5_v075"]
+    np.testing.assert_allclose(r["gait"]["outputs"]["alpha"], stored["outputs"]["alpha"],
+                               atol=1e-6, err_msg="re-optimized Bezier coefficients")
+    assert r["cost"] == pytest.approx(stored["cost"], rel=1e-5)

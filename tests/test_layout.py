@@ -105,13 +105,16 @@ def test_the_checker_sees_a_planted_upward_import_and_cycle(tmp_path, monkeypatc
 # walkers: one module each, a registry
 # ---------------------------------------------------------------------------
 def test_registry_lists_the_walkers_and_defaults():
-    assert gait.names() == ["walk3", "rabbit5", "thesis3", "thesis5", "walk3_hzd", "rabbit5_hzd"]
+    assert gait.names() == ["walk3", "rabbit5", "thesis3", "thesis5", "walk3_hzd", "rabbit5_hzd",
+                            "rabbit5_v050", "rabbit5_v075", "rabbit5_v100"]
     assert gait.dofs() == [3, 5]
     assert {(d, c): gait.default_walker(d, c) for d in (3, 5) for c in ("physical", "thesis")} \
         == {(3, "physical"): "walk3", (3, "thesis"): "thesis3",
             (5, "physical"): "rabbit5", (5, "thesis"): "thesis5"}
     for name in gait.names():               # each walker lives in its own module
-        assert gait.spec(name).outputs.__module__ == f"biped_course.gait.{name}"
+        module = gait.spec(name).outputs.__module__
+        assert module == (f"biped_course.gait.{name}" if "_v" not in name
+                          else "biped_course.gait.rabbit5_optimized")   # one family
 
 
 def test_unknown_walker_is_a_walker_error():

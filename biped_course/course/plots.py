@@ -171,13 +171,20 @@ def strobe(res, every=0.05, ax=None, cog=True):
     ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(10, 3))[1]
     P = res.points
     d = np.diff(res.t)
-    dt = d[d > 0].min() if np.any(d > 0) else 1.0       # a zero-length step has no dt
+    # the sampling period: the typical positive time step (an impact falls between two
+    # samples, so the smallest positive step can be far shorter)
+    dt = float(np.median(d[d > 0])) if np.any(d > 0) else 1.0
     step = max(1, int(round(every / dt)))
+    from matplotlib.collections import LineCollection
     segs = _segments(res.walker.model)
-    for k in range(0, len(res.t), step):
-        for _, (a, b), role in segs:
-            ax.plot(P[k, [a, b], 0], P[k, [a, b], 1], color={"stance": "C0", "swing": "C1",
-                    "torso": "C2"}[role], lw=1, alpha=0.6)
+    frames = P[::step]
+    for role, color in (("stance", "C0"), ("swing", "C1"), ("torso", "C2")):
+        ends = [(a, b) for _, (a, b), r in segs if r == role]
+        if ends:                   # one collection a role: a thousand sticks draw at once
+            lines = np.concatenate([frames[:, [a, b], :] for a, b in ends])
+            ax.add_collection(LineCollection(lines, colors=color, linewidths=1, alpha=0.6))
+    ax.update_datalim(frames.reshape(-1, 2))
+    ax.autoscale_view()
     if cog:
         c = res.cog
         ax.plot(c[:, 0], c[:, 1], color="red", lw=1.5, label="centre of gravity")

@@ -22,7 +22,7 @@ from .registry import (WalkerSpec, build, clearance, default_walker, dofs, find_
 from . import walk3, rabbit5, thesis3, thesis5  # noqa: E402,F401  (they register)
 from .losses import (cost_of_transport, damping_sweep, damping_walk, largest_damping,  # noqa: E402
                      peak_torque)
-from . import walk3_hzd, rabbit5_hzd  # noqa: E402,F401
+from . import walk3_hzd, rabbit5_hzd, rabbit5_optimized  # noqa: E402,F401
 from .optimizer import optimize  # noqa: E402
 
 __all__ = ["WalkerSpec", "build", "clearance", "default_walker", "dofs", "find_gait", "gait",

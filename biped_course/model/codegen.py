@@ -449,6 +449,11 @@ def cache_info():
     root = cache_root()
     entries = []
     for code in sorted(p for p in root.iterdir() if p.is_dir()) if root.exists() else []:
+        if code.name == "kernels":                 # the compiled kernel, one for all models
+            files = [f for f in code.rglob("*") if f.is_file()]
+            entries.append({"code": "kernels", "model": "compiled kernel", "files": len(files),
+                            "bytes": sum(f.stat().st_size for f in files), "current": True})
+            continue
         for entry in sorted(p for p in code.iterdir() if p.is_dir()):
             files = [f for f in entry.rglob("*") if f.is_file()]
             entries.append({"code": code.name, "model": entry.name, "files": len(files),
@@ -460,8 +465,8 @@ def cache_info():
 def clear_cache():
     """Empty the disk cache.
 
-    Removes every folder under the root that is named by a code hash (12 hex digits),
-    and nothing else that may live there.
+    Removes every folder under the root that is named by a code hash (12 hex digits)
+    and the compiled kernels (``kernels``), and nothing else that may live there.
 
     Returns
     -------
@@ -472,7 +477,8 @@ def clear_cache():
     root = cache_root()
     n = 0
     for code in list(root.iterdir()) if root.exists() else []:
-        if code.is_dir() and len(code.name) == 12 and all(c in "0123456789abcdef" for c in code.name):
+        if code.is_dir() and (code.name == "kernels" or (
+                len(code.name) == 12 and all(c in "0123456789abcdef" for c in code.name))):
             shutil.rmtree(code)
             n += 1
     return n
