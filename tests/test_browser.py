@@ -8,6 +8,7 @@ import urllib.error
 import urllib.request
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 CHROMIUM = "/usr/bin/chromium"
@@ -84,6 +85,21 @@ def test_dashboard_walks_in_the_browser(voila, tmp_path):
                 "([s]) => { const i = document.querySelector('.widget-output img');"
                 " return i && i.getAttribute('src') !== s; }", arg=[before], timeout=120_000)
             page.wait_for_timeout(500)
+            # the slider loop: one key release on the slider -> the walk -> a new figure
+            # (measured, printed for the record; speed figures are not asserted here)
+            times = []
+            for _ in range(3):
+                page.wait_for_timeout(1000)             # nothing pending
+                src = img.get_attribute("src")
+                handle.focus()
+                t0 = time.perf_counter()
+                page.keyboard.press("ArrowLeft")
+                page.wait_for_function(
+                    "([s]) => { const i = document.querySelector('.widget-output img');"
+                    " return i && i.getAttribute('src') !== s; }", arg=[src], timeout=120_000)
+                times.append(time.perf_counter() - t0)
+            print(f"slider release -> redrawn figure: {min(times):.3f} s best, "
+                  f"{np.median(times):.3f} s median of {len(times)}")
             page.screenshot(path=str(tmp_path / "dashboard.png"), full_page=True)
             new_status = page.locator(".widget-html-content", has_text="steps in").first
             assert img.get_attribute("src") != before        # the plot changed
