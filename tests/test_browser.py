@@ -93,7 +93,7 @@ def test_dashboard_walks_in_the_browser(voila, tmp_path):
                 src = img.get_attribute("src")
                 handle.focus()
                 t0 = time.perf_counter()
-                page.keyboard.press("ArrowLeft")
+                page.keyboard.press("ArrowRight")
                 page.wait_for_function(
                     "([s]) => { const i = document.querySelector('.widget-output img');"
                     " return i && i.getAttribute('src') !== s; }", arg=[src], timeout=120_000)
