@@ -411,8 +411,8 @@ def planar_structure(ch, coms, syms, convention):
     Returns
     -------
     dict
-        ``A``, ``b`` (psi = A q + b), ``mu``, ``gamma`` and ``D0``, all sympy
-        matrices.
+        ``A``, ``b`` (psi = A q + b), ``mu``, ``gamma``, ``D0`` and ``kappa`` (the
+        centres of mass, p_gi = sum_j kappa_ij u(psi_j)), all sympy matrices.
     """
     n = ch.dof
     psis = [lk.psi for lk in ch.links]
@@ -433,7 +433,7 @@ def planar_structure(ch, coms, syms, convention):
         D0 = A.T * sp.diag(*[s[2] for s in syms]) * A
     else:
         D0 = sp.diag(*[s[2] for s in syms])
-    return dict(A=A, b=b, mu=mu, gamma=gamma, D0=D0)
+    return dict(A=A, b=b, mu=mu, gamma=gamma, D0=D0, kappa=kappa)
 
 
 def fast_D(st, q):

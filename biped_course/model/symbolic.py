@@ -254,8 +254,10 @@ class SymbolicModel:
         return codegen.function_source(
             "structure", [("p", list(self.params.values()))],
             [codegen.matrix_output(st["mu"]), codegen.matrix_output(st["D0"]),
-             ((n,), list(g * st["gamma"])), codegen.matrix_output(lam)],
-            "(mu, D0, g gamma, Lambda) of the planar structure, for the compiled kernel.",
+             ((n,), list(g * st["gamma"])), codegen.matrix_output(lam),
+             codegen.matrix_output(st["kappa"])],
+            "(mu, D0, g gamma, Lambda, kappa) of the planar structure, for the compiled "
+            "kernel and for positions of many samples at once.",
             cse)
 
     def outputs_source(self, outputs, cse=True):

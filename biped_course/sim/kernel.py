@@ -196,7 +196,7 @@ def model_arrays(model):
         :func:`~biped_course.model.lagrange.planar_structure`, the endpoints' matrix
         Lambda and the damping matrix Dd (zero for a lossless model).
     """
-    mu, D0, gg, Lam = model.dyn.structure(model.p)
+    mu, D0, gg, Lam = model.dyn.structure(model.p)[:4]
     damping = getattr(model, "damping_matrix", None)
     Dd = np.zeros((model.dof, model.dof)) if damping is None else damping
     return tuple(np.ascontiguousarray(a, float) for a in

@@ -240,17 +240,28 @@ class WalkResult:
     def points(self):
         """World positions of p_0..p_n at every sample, shape (N, n+1, 2)."""
         if self._points is None:
-            mdl = self.walker.model
-            P = np.array([mdl.kin.positions(q, mdl.p) for q in self.q])
+            sin, cos, _, Lam, _ = self._structure()
+            P = np.stack([sin @ Lam.T, cos @ Lam.T], axis=-1)
             P[:, :, 0] += self.stance_x[:, None]
             self._points = P
         return self._points
 
+    def _structure(self):
+        """sin and cos of every link orientation at every sample, and the model's
+        endpoint and centre-of-mass matrices (p_i = sum_j Lambda_ij u(psi_j)): positions
+        of all samples in a few matrix products."""
+        mdl = self.walker.model
+        psi = self.q @ mdl.dyn.PSI_A.T + mdl.dyn.PSI_B
+        _, _, _, Lam, kappa = mdl.dyn.structure(mdl.p)
+        return np.sin(psi), np.cos(psi), psi, Lam, kappa
+
     @property
     def cog(self):
         """World centre of gravity (3.3) at every sample, shape (N, 2)."""
-        mdl = self.walker.model
-        c = np.array([mdl.kin.cog(q, mdl.p) for q in self.q])
+        sin, cos, _, _, kappa = self._structure()
+        m = self.walker.model.masses
+        w = (m @ kappa) / m.sum()                # cog = sum_i m_i p_gi / sum_i m_i
+        c = np.column_stack([sin @ w, cos @ w])
         c[:, 0] += self.stance_x
         return c
 
