@@ -14,7 +14,6 @@ import hashlib
 import importlib.util
 import os
 import sys
-import tempfile
 import warnings
 from pathlib import Path
 
@@ -236,6 +235,7 @@ def cache_root():
             probe.write_bytes(b"")
             probe.unlink()
         except OSError as exc:
+            import tempfile                          # here: its import costs milliseconds
             fallback = Path(tempfile.gettempdir()) / f"biped_course-cache-{os.getuid()}"
             fallback.mkdir(parents=True, exist_ok=True)
             warnings.warn_explicit(
