@@ -169,9 +169,9 @@ def test_stored_optimized_gaits_walk_at_their_speed(name, speed):
 
 @pytest.mark.slow
 def test_stored_optimized_gait_is_what_the_optimizer_gives():
-    from biped_course.gait.rabbit5_optimized import OPTIMIZED
+    from biped_course.gait.rabbit5_optimized import outputs_data, OPTIMIZED
     r = gait.optimize("rabbit5_hzd", speed=0.75, progress=False)
     stored = OPTIMIZED["rabbit5_v075"]
-    np.testing.assert_allclose(r["gait"]["outputs"]["alpha"], stored["outputs"]["alpha"],
+    np.testing.assert_allclose(r["gait"]["outputs"]["alpha"], outputs_data("rabbit5_v075")["alpha"],
                                atol=1e-6, err_msg="re-optimized Bezier coefficients")
     assert r["cost"] == pytest.approx(stored["cost"], rel=1e-5)
