@@ -134,6 +134,7 @@ def _spawn_compile():
                           "from biped_course.sim.kernel import compile_now; compile_now()"],
                          stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True,
+                         preexec_fn=lambda: os.nice(10),      # the walk in front goes first
                          env={**os.environ, "BIPED_COURSE_KERNEL": "wait"})
     except OSError:
         pass                      # no background compile: the numpy path still walks

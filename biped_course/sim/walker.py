@@ -72,6 +72,20 @@ def rk4_max_step(lam):
 RK4_TOLERANCE = 1e-4
 
 
+def _one_blas_thread(numpy_path):
+    """A context in which BLAS runs on one thread, for the numpy closed loop: its
+    matrices are tiny, and BLAS threads only fight the background compile (and each
+    other) for the cores.  A no-op for the compiled kernel, or without threadpoolctl."""
+    import contextlib
+    if numpy_path:
+        try:
+            from threadpoolctl import threadpool_limits
+            return threadpool_limits(limits=1, user_api="blas")
+        except ImportError:
+            pass
+    return contextlib.nullcontext()
+
+
 def _interrupted(exc):
     """Whether a SystemError is numba's wrapping of a Ctrl-C (KeyboardInterrupt)."""
     while exc is not None:
@@ -703,6 +717,13 @@ class Walker:
                 raise SimulationError("give q0 and dq0, or start= a previous result")
             x = np.concatenate([as_state(q0, n, "q0"), as_state(dq0, n, "dq0")])
             t0, x_st, k0 = 0.0, 0.0, 0
+        with _one_blas_thread(self.engine is None):
+            return self._walk(steps, x, t0, x_st, k0, Tsim, tstep, Ts, method, rtol, atol,
+                              start, progress, keep_every, t_wall)
+
+    def _walk(self, steps, x, t0, x_st, k0, Tsim, tstep, Ts, method, rtol, atol, start,
+              progress, keep_every, t_wall):
+        n = self.model.dof
         bar = None
         if progress or (progress is None and steps >= 50):
             try:
