@@ -461,6 +461,35 @@ def zero_dynamics(model, out, samples=129, check=True, tol=1e-7):
                         imp["step_length"], imp, out, model)
 
 
+def periodic_state(model, out, what="these constraints"):
+    """The post-impact state of the HZD's periodic orbit, or a clear error.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The model.
+    out : VirtualConstraints
+        Impact-invariant constraints (:func:`invariant_outputs`).
+    what : str
+        The design, for the message (e.g. "step_angle=0.3, torso=0.3").
+
+    Returns
+    -------
+    q0, dq0 : ndarray, shape (n,)
+        Pose [rad] and velocity [rad/s] on the constraints.
+
+    Raises
+    ------
+    DesignError
+        When the zero dynamics have no periodic orbit.
+    """
+    zd = zero_dynamics(model, out)
+    if not zd.exists:
+        raise DesignError(f"no HZD gait for {what}: {zd.summary()}")
+    x = zd.state()
+    return x[:model.dof], x[model.dof:]
+
+
 def hzd_torques(model, out, zd, zeta_minus=None):
     """Torques, accelerations and states along one step of the zero dynamics.
 

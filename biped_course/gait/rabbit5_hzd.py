@@ -64,13 +64,8 @@ def start(step_angle=0.25, torso=0.25):
     DesignError
         When the zero dynamics have no periodic orbit for this design.
     """
-    from ..errors import DesignError
-    zd = hzd.zero_dynamics(model(), outputs(step_angle, torso))
-    if not zd.exists:
-        raise DesignError(f"no HZD gait for step_angle={step_angle}, torso={torso}: "
-                          f"{zd.summary()}")
-    x = zd.state()
-    return x[:5], x[5:]
+    return hzd.periodic_state(model(), outputs(step_angle, torso),
+                              f"step_angle={step_angle}, torso={torso}")
 
 
 SPEC = register(WalkerSpec(

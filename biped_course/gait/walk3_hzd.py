@@ -69,13 +69,8 @@ def start(step_angle=0.3, torso=0.3, lead=0.05):
     DesignError
         When the zero dynamics have no periodic orbit for this design.
     """
-    from ..errors import DesignError
-    zd = hzd.zero_dynamics(model(), outputs(step_angle, torso, lead))
-    if not zd.exists:
-        raise DesignError(f"no HZD gait for step_angle={step_angle}, torso={torso}, "
-                          f"lead={lead}: {zd.summary()}")
-    x = zd.state()
-    return x[:3], x[3:]
+    return hzd.periodic_state(model(), outputs(step_angle, torso, lead),
+                              f"step_angle={step_angle}, torso={torso}, lead={lead}")
 
 
 SPEC = register(WalkerSpec(
