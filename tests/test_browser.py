@@ -31,7 +31,7 @@ def voila(tmp_path_factory):
     port = _free_port()
     log = tmp_path_factory.mktemp("voila") / "voila.log"
     fh = open(log, "w")
-    proc = subprocess.Popen([sys.executable, "-m", "voila", "09_dashboard.ipynb",
+    proc = subprocess.Popen([sys.executable, "-m", "voila", "11_dashboard.ipynb",
                              f"--port={port}", "--no-browser", "--Voila.ip=127.0.0.1",
                              "--Voila.tornado_settings={'headers': {}}"],
                             cwd=NOTEBOOKS, stdout=fh, stderr=subprocess.STDOUT)

@@ -502,9 +502,9 @@ def check_compass_period(T):
                          "find the fixed point with poincare.fixed_point and read .period")
 
 
-# -- chapter 8: five links -------------------------------------------------------------
+# -- chapter 9: five links -------------------------------------------------------------
 def check_total_mass(M):
-    """Chapter 8: RABBIT's total mass.
+    """Chapter 9: RABBIT's total mass.
 
     Accepts a number and compares it with the sum of the link masses of the RABBIT
     preset; the feedback lists the links to add.
@@ -526,7 +526,7 @@ def check_total_mass(M):
 
 
 def check_knee_clearance(knee_peak):
-    """Chapter 8: a peak swing-knee bend that keeps the RABBIT swing foot off the ground.
+    """Chapter 9: a peak swing-knee bend that keeps the RABBIT swing foot off the ground.
 
     A peak swing-knee bend (rad) that keeps the RABBIT swing foot above the ground
     during the whole swing (the legs passing each other included).  Accepts a bend,
@@ -556,9 +556,9 @@ def check_knee_clearance(knee_peak):
     return _report(False, f"the foot dips {-1000 * low:.1f} mm under the ground: bend the knee more")
 
 
-# -- chapter 9: dashboard ------------------------------------------------------------------
+# -- chapter 11: dashboard ------------------------------------------------------------------
 def check_dashboard_walk(dash, steps=10):
-    """Chapter 9: the dashboard's last walk completed ``steps`` steps without a fall.
+    """Chapter 11: the dashboard's last walk completed ``steps`` steps without a fall.
 
     Accepts a dashboard and looks at its last walk; the feedback asks for a walk
     first, gives the reason the walk stopped, or reports its steps and speed.
@@ -584,7 +584,7 @@ def check_dashboard_walk(dash, steps=10):
 
 
 def check_torque_limit(u_limit, gait_name="walk3", steps=10, tol=5.0):
-    """Chapter 9: the smallest torque limit u_max at which the gait still walks.
+    """Chapter 11: the smallest torque limit u_max at which the gait still walks.
 
     The smallest torque limit u_max (N m, to within ``tol``) at which the gait
     still walks ``steps`` steps: it must walk at u_limit and fall at
