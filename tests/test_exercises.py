@@ -54,3 +54,47 @@ def test_right_answers_pass():
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
+
+
+def _d11_feedback(answer, capsys):
+    ok = ex.check_D11_physical(answer)
+    return ok, capsys.readouterr().out
+
+
+def test_D11_right_expression_agrees_with_the_compiled_model():
+    """The D(1,1) the feedback states, J1 + m1 (l1 - c1)^2 + (m2 + m3) l1^2 with c1
+    measured from the hip, is the package's D[0, 0] at random parameters and poses."""
+    from biped_course.model.loader import numeric_model
+    rng = np.random.default_rng(7)
+    for _ in range(5):
+        p = {f"{k}{i}": rng.uniform(0.2, 2.0) for i in (1, 2, 3) for k in "lmJ"}
+        p.update({f"c{i}": rng.uniform(0.05, 0.95) * p[f"l{i}"] for i in (1, 2, 3)}, g=9.81)
+        m = numeric_model(3, p)
+        D11 = p["J1"] + p["m1"] * (p["l1"] - p["c1"]) ** 2 + (p["m2"] + p["m3"]) * p["l1"] ** 2
+        for q in rng.uniform(-np.pi, np.pi, size=(3, 3)):
+            assert abs(m.D(q)[0, 0] - D11) < 1e-12 * D11
+
+
+def test_D11_check_accepts_the_right_answer_in_every_form(capsys):
+    import sympy as sp
+    ok, out = _d11_feedback("J1 + m1*(l1 - c1)**2 + (m2 + m3)*l1**2", capsys)
+    assert ok and "J1 + m1 (l1 - c1)^2 + (m2 + m3) l1^2" in out
+    l1, m1, J1, c1, m2, m3 = sp.symbols("l1 m1 J1 c1 m2 m3")   # no assumptions
+    assert ex.check_D11_physical(J1 + m1 * (l1 - c1) ** 2 + (m2 + m3) * l1 ** 2)
+
+
+def test_D11_feedback_states_the_right_expression_and_names_the_term(capsys):
+    right = "J1 + m1 (l1 - c1)^2 + (m2 + m3) l1^2"
+    ok, out = _d11_feedback("J1 + m1*c1**2 + (m2 + m3)*l1**2", capsys)
+    assert not ok and right in out and "measured from the hip" in out
+    assert "m1 c1^2 + J1" not in out                       # the old, wrong statement
+    ok, out = _d11_feedback("J1 + m1*(l1 - c1)**2 + m2*l1**2", capsys)
+    assert not ok and "missing term l1**2*m3" in out and "torso" in out
+    ok, out = _d11_feedback("J1 + J2 + J3 + m1*(l1 - c1)**2 + (m2 + m3)*l1**2", capsys)
+    assert not ok and "extra term J2" in out and "extra term J3" in out
+    ok, out = _d11_feedback("J1 + m1*(l1 - c1)**2 + (m2 + m3)*(l1 + c2)**2", capsys)
+    assert not ok and "the m2 term" in out and "the m3 term" in out
+    ok, out = _d11_feedback("J1 + m1*(l1 - c1)**2 + (m2 + m3)*l1**2 + q1", capsys)
+    assert not ok and "q1" in out
+    ok, out = _d11_feedback(None, capsys)
+    assert not ok and "None" in out

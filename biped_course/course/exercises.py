@@ -123,18 +123,65 @@ def check_hip_position(p_hip, dof=3, q=None):
 
 
 # -- chapter 2: Lagrange --------------------------------------------------------------
+#: D(1,1) of the physical dof-3 model, term by term: (symbol, its coefficient as a
+#: string in the model's symbols, what the term is).  c1 is measured from the hip, so
+#: the stance leg's centre of mass is l1 - c1 from the foot it turns about.
+_D11_TERMS = (
+    ("J1", "1", "the stance leg turns at dq1 when only q1 moves: J1 dq1^2 / 2, so J1 "
+                "counts once"),
+    ("m1", "(l1 - c1)**2", "the stance leg's centre of mass circles the foot at radius "
+                           "l1 - c1 (c1 is measured from the hip, so it is l1 - c1 from "
+                           "the foot)"),
+    ("m2", "l1**2", "the swing leg rides on the hip, which circles the foot at radius l1; "
+                    "it translates without turning (q2 is its angle from the torso, and "
+                    "the torso angle q3 is held), so its whole mass counts at l1"),
+    ("m3", "l1**2", "the torso rides on the hip too (q3 is held, so it does not turn): "
+                    "its whole mass counts at l1"),
+    ("J2", "0", "the swing leg does not turn when only q1 moves (its absolute angle is "
+                "q2 + q3, and q2 is measured from the torso, not from the stance leg): "
+                "no J2 term"),
+    ("J3", "0", "the torso does not turn when only q1 moves (its angle is q3, absolute): "
+                "no J3 term. The whole robot turns rigidly with q3, not with q1"),
+)
+_D11_RIGHT = "J1 + m1 (l1 - c1)^2 + (m2 + m3) l1^2"
+
+
+def _read_model_expr(expr, P):
+    """The student's expression with its symbols replaced by the model's (same names).
+
+    Returns (expression, None), or (None, message) when it cannot be read."""
+    import sympy as sp
+    if expr is None:
+        return None, "no answer yet: replace None by your expression, e.g. P['J1'] + ..."
+    try:
+        e = sp.sympify(expr, locals=dict(P)) if isinstance(expr, str) else sp.sympify(expr)
+    except (sp.SympifyError, TypeError, SyntaxError):
+        return None, f"could not read {expr!r} as a sympy expression"
+    if not isinstance(e, sp.Expr):
+        return None, f"could not read {expr!r} as a sympy expression"
+    # a Symbol("m1") without the model's assumptions is still the student's m1
+    e = e.subs({s: P[s.name] for s in e.free_symbols if s.name in P and s != P[s.name]})
+    return e, None
+
+
 def check_D11_physical(expr):
     """Chapter 2: D[0, 0] of the physical dof-3 model.
 
-    Accepts a sympy expression (or a string sympy can read) in the model's symbols
-    and simplifies its difference from the derived D[0, 0]; the feedback shows the
-    difference and asks which masses move when only q1 turns.
+    The right answer is J1 + m1 (l1 - c1)^2 + (m2 + m3) l1^2 (c1 is measured from the
+    hip, as everywhere in the package): when only q1 turns, the stance leg rotates
+    about the foot and the swing leg and torso translate with the hip.  The check
+    accepts a sympy expression (or a string sympy can read) in the model's symbols,
+    compares it with the derived ``derive(3).D[0, 0]`` (by expanding the difference, a
+    polynomial: D[0, 0] does not depend on q), and the feedback states the right
+    expression and names each term that is missing, extra or wrong: the coefficient of
+    every mass and inertia is compared with the terms of the right answer.
 
     Parameters
     ----------
     expr : sympy.Expr or str
         The student's D[0, 0] [kg m^2], a sympy expression in the model's symbols
-        (``m1``, ``c1``, ``J1``, ``l1``, ...).
+        (``m1``, ``c1``, ``J1``, ``l1``, ...).  Symbols of the same names without the
+        model's assumptions are accepted.
 
     Returns
     -------
@@ -145,15 +192,55 @@ def check_D11_physical(expr):
 
     from ..model.symbolic import derive
     sym = derive(3)
+    P = sym.params
+    e, bad = _read_model_expr(expr, P)
+    if e is None:
+        return _report(False, bad)
+    unknown = sorted(s.name for s in e.free_symbols if s.name not in P)
+    if unknown:
+        return _report(False, f"unknown symbols {unknown}: write D(1,1) in l1, m1, J1, c1, "
+                              "m2, m3 (P = ph.params), with no q or dq: D(1,1) does not "
+                              "depend on the pose")
+    ref = sym.D[0, 0]
+    if sp.expand(e - ref) == 0:
+        return _report(True, f"right: D(1,1) = {_D11_RIGHT}. When only q1 turns, the stance "
+                             "leg rotates about the foot (its centre of mass l1 - c1 from "
+                             "it), and the swing leg and torso ride on the hip without "
+                             "turning")
+    gens = [P[name] for name, _, _ in _D11_TERMS]
+    problems = []
     try:
-        diff = sp.simplify(sp.expand(sp.sympify(expr) - sym.D[0, 0]))
-    except (sp.SympifyError, TypeError):
-        return _report(False, f"could not read {expr!r} as a sympy expression")
-    if diff == 0:
-        return _report(True, "right: m1 c1^2 + J1 + (m2 + m3) l1^2 (the rest of the robot rides "
-                             "on the hip)")
-    return _report(False, f"off by {diff}. Which masses move when only q1 turns? All of them: "
-                          "the stance leg about the foot, the rest with the hip.")
+        poly = sp.Poly(sp.expand(e), *gens)
+    except sp.PolynomialError:
+        poly = None
+    if poly is not None:
+        for (name, right, why), s in zip(_D11_TERMS, gens):
+            have = sp.expand(poly.coeff_monomial(s))
+            want = sp.expand(sp.sympify(right, locals=dict(P)))
+            if sp.expand(have - want) == 0:
+                continue
+            if want == 0:
+                problems.append(f"extra term {sp.factor(have * s)}: {why}")
+            elif have == 0:
+                problems.append(f"missing term {want * s}: {why}")
+            elif name == "m1" and sp.expand(have - P["c1"] ** 2) == 0:
+                problems.append("the m1 term is c1**2*m1, i.e. the stance leg's centre of "
+                                "mass at c1 from the foot; c1 is measured from the hip, so "
+                                "it is (l1 - c1)**2*m1 (with c1 = l1/2, as in the presets, "
+                                "the two agree, which is why a check at the preset's "
+                                "values cannot catch it)")
+            else:
+                problems.append(f"the {name} term is ({sp.factor(have)})*{name}, it should "
+                                f"be ({right})*{name}: {why}")
+        rest = sp.expand(e - sum((poly.coeff_monomial(s) * s for s in gens), sp.S.Zero))
+        if rest != 0:
+            problems.append(f"{rest} is not (length)^2 times one mass or an inertia: every "
+                            "term of D(1,1) is a mass times a squared distance, or a J")
+    if not problems:
+        return _report(False, f"off by {sp.factor(sp.expand(e - ref))}; the right "
+                              f"expression is {_D11_RIGHT}")
+    return _report(False, "not yet: " + "; ".join(problems) + f". The right expression is "
+                          f"{_D11_RIGHT}")
 
 
 def check_property_of_C(answer):
@@ -161,7 +248,7 @@ def check_property_of_C(answer):
 
     Accepts a free-text answer (case and spaces are ignored) and accepts it when it
     names the skew-symmetry of Ddot - 2C; the feedback explains why C is not
-    symmetric (errata 2).
+    symmetric (erratum 2).
 
     Parameters
     ----------
@@ -176,7 +263,7 @@ def check_property_of_C(answer):
     a = str(answer).lower().replace(" ", "")
     if "skew" in a and "2c" in a:
         return _report(True, "right: D' - 2C is skew-symmetric with the Christoffel C "
-                             "(errata 2: the thesis calls C symmetric)")
+                             "(erratum 2: the thesis calls C symmetric)")
     if "sym" in a:
         return _report(False, "C is not symmetric: compare C[0,1] and C[1,0] of the thesis model")
     return _report(False, "answer 'C symmetric' or 'Ddot - 2C skew'")
