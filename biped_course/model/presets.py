@@ -84,6 +84,16 @@ THESIS_DOF5 = {
     "source": "biped_course's choice (the thesis gives no dof-5 constants)",
 }
 
+#: Poses for the coordinate diagrams (chapter 1, thesis figs 2.3/2.4), shape
+#: coordinates [rad].  dof 3: the thesis's initial pose of section 3.5.  dof 5: a
+#: RABBIT-like pose early in a step, with every coordinate visibly non-zero and the
+#: links apart (``RABBIT["q0"]`` has a straight stance knee and both thighs on one
+#: line, which would hide two of the angles): stance knee bent 0.15 rad, stance foot a
+#: little ahead of the hip, swing thigh behind it with its knee bent 0.7 rad, torso
+#: leaning 0.2 rad forward.
+FIGURE_POSES = {3: list(THESIS_DOF3["q0"]),
+                5: [0.15, PI - 0.55, PI + 0.25, 0.7, 0.2]}
+
 PRESETS = {"thesis3": THESIS_DOF3, "physical3": PHYSICAL_DOF3, "threelink": THREE_LINK,
            "rabbit": RABBIT,
            "thesis5": THESIS_DOF5}
