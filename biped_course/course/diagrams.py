@@ -206,8 +206,17 @@ def _finish(ax, P, C, title, room_below=0.0, legend_extra=()):
     span = max(hi - lo)
     pad = 0.3 * span
     ax.axhline(0.0, color="0.45", lw=1.2, zorder=1)
-    ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(min(lo[1], 0.0) - pad - room_below * span, hi[1] + pad)
+    x0, x1 = lo[0] - pad, hi[0] + pad
+    y0, y1 = min(lo[1], 0.0) - pad - room_below * span, hi[1] + pad
+    # widen x to the panel's shape, so that equal scales fill it rather than shrink it
+    box = ax.get_position()
+    width, height = ax.figure.get_size_inches()
+    wide = (y1 - y0) * (box.width * width) / (box.height * height)
+    if wide > x1 - x0:
+        mid = 0.5 * (x0 + x1)
+        x0, x1 = mid - 0.5 * wide, mid + 0.5 * wide
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -329,7 +338,7 @@ def shape_coordinates(dof=3, q=None, ax=None, params=None):
         radius = L * ((0.40 - 0.13 * m) if lk.base == ch.hip else 0.13)
         _draw_arc(ax, f"q{j + 1}", f"$q_{j + 1}$", centre, radius, _deg(ref_psi),
                   q[j], -1, q[j], _ARC_COLOURS[j], info, 0.07 * L, _FRACTIONS[m])
-    _finish(ax, P, C, f"shape coordinates, dof {dof} (2.22)-(2.24)", room_below=0.12)
+    _finish(ax, P, C, "shape coordinates, dof " + ("3 (2.22)" if dof == 3 else "5 (2.23)-(2.24)"), room_below=0.12)
     return ax, info
 
 
