@@ -98,3 +98,23 @@ def test_D11_feedback_states_the_right_expression_and_names_the_term(capsys):
     assert not ok and "q1" in out
     ok, out = _d11_feedback(None, capsys)
     assert not ok and "None" in out
+
+
+def test_friction_check_accepts_the_precision_exercise_3_2_asks_for():
+    """Exercise 3.2 asks for four significant digits and says the check accepts 0.1 %
+    (relative); nothing in chapter 3 prints the ratio rounded."""
+    import json
+    from pathlib import Path
+    m, q, dq = ex.impact_case()
+    ref = m.impact(q, dq).friction_ratio
+    assert ex.FRICTION_RTOL == 1e-3
+    assert ex.check_friction(float(f"{ref:.4g}"))
+    assert ex.check_friction(ref * (1 + 0.9e-3)) and ex.check_friction(ref * (1 - 0.9e-3))
+    assert not ex.check_friction(ref * (1 + 2e-3))
+    assert not ex.check_friction(round(ref, 1))
+    nb = json.loads((Path(__file__).resolve().parent.parent / "notebooks"
+                     / "03_impact.ipynb").read_text())
+    text = {c["id"]: "".join(c["source"]) for c in nb["cells"]}
+    assert "0.1 %" in text["cell-16"] and "four significant digits" in text["cell-16"]
+    code = "\n".join(t for c, t in zip(nb["cells"], text.values()) if c["cell_type"] == "code")
+    assert "res.friction_ratio" not in code      # the case's ratio is the exercise's answer

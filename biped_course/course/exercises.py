@@ -325,13 +325,18 @@ def check_post_impact_velocity(dq_plus):
     return _report(False, "not right: solve [[D_I, -J'], [J, 0]] [dq_I+; F] = [D_I dq_I-; 0]")
 
 
+#: relative tolerance of :func:`check_friction` (exercise 3.2 asks for four significant digits)
+FRICTION_RTOL = 1e-3
+
+
 def check_friction(mu):
     """Chapter 3: the smallest friction coefficient at which the impact does not slip.
 
     The smallest friction coefficient for which the impact of the chapter's case
     does not slip (2.64).  Accepts a number and compares it with |F_x / F_y| of the
-    impact impulse to within 1e-6; the feedback says to compare the two impulse
-    components.
+    impact impulse to within :data:`FRICTION_RTOL` (0.1 %, relative), the precision
+    the exercise's statement asks for (four significant digits); the feedback says to
+    compare the two impulse components.
 
     Parameters
     ----------
@@ -345,9 +350,10 @@ def check_friction(mu):
     """
     m, q, dq = impact_case()
     r = m.impact(q, dq)
-    return _check_scalar(mu, "mu", r.friction_ratio, 1e-6,
+    return _check_scalar(mu, "mu", r.friction_ratio, FRICTION_RTOL * r.friction_ratio,
                          f"right: mu > |F_x / F_y| = {r.friction_ratio:.4f}",
-                         "compare the two components of the impulse F: mu must exceed |Fx/Fy|")
+                         "compare the two components of the impulse F: mu must exceed |Fx/Fy| "
+                         "(give four significant digits: the check accepts 0.1 %)")
 
 
 # -- chapter 4: Lie derivatives ------------------------------------------------------
