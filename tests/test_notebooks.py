@@ -40,3 +40,37 @@ def test_nbmake_timeout_comes_from_conftest(request):
     from pathlib import Path
     pyproject = tomllib.loads((Path(__file__).resolve().parent.parent / "pyproject.toml").read_text())
     assert "nbmake" not in pyproject["tool"]["pytest"]["ini_options"].get("addopts", "")
+
+
+def _relative_links(text):
+    """Markdown link targets that are files of the repository (no URL, no anchor only)."""
+    for target in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"[a-z]+:", target) or target.startswith("#"):
+            continue
+        yield target.split("#")[0]
+
+
+ROOT = NB.parent
+DOCUMENTS = [ROOT / "README.md", ROOT / "docs" / "errata.md"] + NOTEBOOKS
+
+
+@pytest.mark.parametrize("path", DOCUMENTS, ids=lambda p: p.name)
+def test_every_link_resolves_inside_the_repository(path):
+    """The errata page and the chapters link one another; every relative link in the
+    README, the errata page and the notebooks' markdown names a file in the repository,
+    and none leaves it."""
+    if path.suffix == ".ipynb":
+        nb = json.loads(path.read_text())
+        text = "\n".join("".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "markdown")
+    else:
+        text = path.read_text()
+    for target in _relative_links(text):
+        resolved = (path.parent / target).resolve()
+        assert resolved.is_relative_to(ROOT), f"{path.name} links {target} outside the repository"
+        assert resolved.exists(), f"{path.name} links a missing {target}"
+
+
+def test_errata_page_is_linked_from_readme_and_chapters():
+    assert "docs/errata.md" in (ROOT / "README.md").read_text()
+    linking = [p.name for p in NOTEBOOKS if "docs/errata.md" in p.read_text()]
+    assert "00_start_here.ipynb" in linking and len(linking) >= 5, linking
