@@ -29,6 +29,9 @@ from biped_course.control import lqr
     lambda: ex.check_knee_clearance(0.0),
     lambda: ex.check_torque_limit(80.0),
     lambda: ex.check_torque_limit(3.0),
+    lambda: ex.check_ground_reaction([0.0, 0.0]),
+    lambda: ex.check_ground_reaction("up"),
+    lambda: ex.check_needed_friction(0.1),
 ])
 def test_wrong_answers_are_refused_with_a_reason(call, capsys):
     assert call() is False
@@ -54,3 +57,23 @@ def test_right_answers_pass():
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
+
+
+def test_chapter_10_checks(capsys):
+    from biped_course import gait
+    from biped_course.model.forces import ground_reaction
+    from biped_course.sim.analysis import walk_forces
+    m, q, dq, u = ex.reaction_case()
+    F = ground_reaction(m, q, dq, m.accel(q, dq, u))
+    W = np.array([0.0, m.total_mass * m.params["g"]])
+    assert ex.check_ground_reaction(F)
+    capsys.readouterr()
+    for wrong, hint in ((F - W, "carries the weight"), (-F, "sign"), (W, "weight alone"),
+                        (ground_reaction(m, q, dq, m.accel(q, dq)), "torques")):
+        assert not ex.check_ground_reaction(wrong)
+        assert hint in capsys.readouterr().out
+    f = walk_forces(gait.walk("rabbit5_v100", 6))
+    assert f["mu_needed"] == max(f["friction_ratio_max"], f["impact_friction_max"])
+    assert ex.check_needed_friction(round(f["mu_needed"], 3))
+    assert not ex.check_needed_friction(f["impact_friction_max"])
+    assert "impacts alone" in capsys.readouterr().out.splitlines()[-1]

@@ -556,6 +556,118 @@ def check_knee_clearance(knee_peak):
     return _report(False, f"the foot dips {-1000 * low:.1f} mm under the ground: bend the knee more")
 
 
+# -- chapter 10: is the gait physically possible? ---------------------------------------
+def reaction_case():
+    """Chapter 10's ground-reaction case: RABBIT early in a step, motors working.
+
+    RABBIT (the ``rabbit5`` gait's model) right after an impact, on its gait's
+    initial state, with a fixed set of hip and knee torques.
+
+    Returns
+    -------
+    model : NumericModel
+        The compiled dof-5 model with the RABBIT parameters.
+    q : ndarray, shape (5,)
+        The pose [rad], in shape coordinates.
+    dq : ndarray, shape (5,)
+        The velocities [rad/s].
+    u : ndarray, shape (4,)
+        The torques [N m].
+    """
+    from ..gait import spec
+    from ..model.loader import numeric_model
+    from ..model.presets import RABBIT
+    g = spec("rabbit5").gait()
+    m = numeric_model(5, RABBIT["params"])
+    return m, np.array(g["q0"], float), np.array(g["dq0"], float), \
+        np.array([40.0, -60.0, 30.0, 10.0])
+
+
+def check_ground_reaction(F):
+    """Chapter 10: the ground's force on RABBIT's stance foot in :func:`reaction_case`.
+
+    Accepts [F_x, F_y] and compares it with the extended model's pin force
+    (:func:`biped_course.model.forces.ground_reaction`) to within 0.01 N; the
+    feedback recognizes a force without the weight, with the wrong sign, the weight
+    alone, or one computed without the torques.
+
+    Parameters
+    ----------
+    F : array_like, shape (2,)
+        The student's force of the ground on the stance foot [N].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..model.forces import ground_reaction
+    F, bad = _array(F, (2,), "F")
+    if F is None:
+        return bad
+    m, q, dq, u = reaction_case()
+    ref = ground_reaction(m, q, dq, m.accel(q, dq, u))
+    W = np.array([0.0, m.total_mass * m.params["g"]])
+    close = lambda a: np.abs(F - a).max() < 1e-2       # noqa: E731
+    if close(ref):
+        return _report(True, f"right: F = [{ref[0]:.2f}, {ref[1]:.2f}] N, "
+                             f"{ref[1] / W[1]:.2f} times the weight")
+    if close(ref - W):
+        return _report(False, "that is m a_com alone: the ground also carries the weight, "
+                              "F = m a_com + [0, m g]")
+    if close(-ref):
+        return _report(False, "the sign: F is the force of the ground on the foot "
+                              "(F_y > 0 pushes up)")
+    if close(W):
+        return _report(False, "that is the weight alone: the robot is moving, add the rate "
+                              "of change of its momentum, m a_com")
+    if close(ground_reaction(m, q, dq, m.accel(q, dq))):
+        return _report(False, "the motors' torques change the accelerations: use "
+                              "model.accel(q, dq, u)")
+    return _report(False, "not right: F = sum_i m_i a_ci + [0, m g], with the accelerations "
+                          "from model.accel(q, dq, u)")
+
+
+def check_needed_friction(mu, gait_name="rabbit5_v100", steps=6):
+    """Chapter 10: the friction coefficient a gait needs, swing phases and impacts.
+
+    Accepts a coefficient and compares it, to within 0.002, with the largest
+    |F_x/F_y| of a walk of ``steps`` steps (the stance foot along the swing phases
+    and the impulses of the impacts); the feedback recognizes the swing phases or the
+    impacts alone.
+
+    Parameters
+    ----------
+    mu : float
+        The student's friction coefficient (dimensionless).
+    gait_name : str, optional
+        The registered gait to walk.
+    steps : int, optional
+        Number of steps to walk.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..gait import walk
+    from ..sim.analysis import walk_forces
+    v, bad = _scalar(mu, "mu")
+    if v is None:
+        return bad
+    f = walk_forces(walk(gait_name, steps, progress=False))
+    need, swing, impact = f["mu_needed"], f["friction_ratio_max"], f["impact_friction_max"]
+    if abs(v - need) < 2e-3:
+        return _report(True, f"right: {gait_name} needs mu >= {need:.3f} (swing phases "
+                             f"{swing:.3f}, impacts {impact:.3f})")
+    if abs(v - min(swing, impact)) < 2e-3:
+        part = "swing phases" if swing < impact else "impacts"
+        return _report(False, f"that is the {part} alone: the foot must hold in both, take "
+                              "the larger")
+    return _report(False, f"walk {gait_name} {steps} steps, then take the largest |F_x/F_y| "
+                          "of the swing phases and of the impacts (analysis.walk_forces)")
+
+
 # -- chapter 11: dashboard ------------------------------------------------------------------
 def check_dashboard_walk(dash, steps=10):
     """Chapter 11: the dashboard's last walk completed ``steps`` steps without a fall.
