@@ -209,3 +209,17 @@ def test_table_and_plots(walks):
         plots.ground_reaction({"no": "forces"})
     import matplotlib.pyplot as plt
     plt.close("all")
+
+
+def test_forces_of_a_damped_plant_use_the_plant():
+    """With a controller on the lossless model and a damped plant, the ground reaction
+    comes from the accelerations of the robot that was integrated."""
+    w = gait.build("walk3", plant_damping=3.0)
+    r = w.walk(1, w.gait["q0"], w.gait["dq0"], progress=False)
+    f = analysis.walk_forces(r, every=25)
+    k = f["t"].searchsorted(r.t[250])
+    q, dq, u = r.q[250], r.dq[250], r.u[250]
+    plant, model = w.plant, w.model
+    F = forces.ground_reaction(plant, q, dq, plant.accel(q, dq, u))
+    assert f["F"][k] == pytest.approx(F, abs=1e-6)
+    assert np.abs(F - forces.ground_reaction(model, q, dq, model.accel(q, dq, u))).max() > 1e-3
