@@ -1,4 +1,4 @@
-"""Command line: ``python -m biped_course {generate,design,walk,limit-cycle,optimize,bench} ...``.
+"""Command line: ``python -m biped_course {generate,design,walk,limit-cycle,optimize,cache,bench,site} ...``.
 
 The walkers and output families offered come from the registries
 (:mod:`biped_course.gait`, :class:`~biped_course.control.outputs.OutputFamily`).
@@ -111,6 +111,23 @@ def build_parser():
     b = sub.add_parser("bench", help="benchmarks, as ratios to baselines timed alongside")
     b.add_argument("--json", action="store_true")
     b.add_argument("--only", nargs="*", help="names of benchmarks to run")
+
+    s = sub.add_parser("site", help="the course as a static HTML site, from the executed "
+                                    "notebooks")
+    s.add_argument("--out", required=True, help="the site's folder")
+    s.add_argument("--fast", action="store_true",
+                   help="execute in fast mode (BIPED_COURSE_FAST=1), as CI does")
+    s.add_argument("--jobs", type=int, default=1, help="notebooks executed at once")
+    s.add_argument("--timeout", type=float, default=600.0,
+                   help="the longest one cell may run [s] (default 600)")
+    s.add_argument("--allow-errors", action="store_true", dest="allow_errors",
+                   help="build pages of notebooks that raise, showing the error")
+    s.add_argument("--source", help="the repository to build from (default: the one "
+                                    "the package was loaded from)")
+    s.add_argument("--mathjax-url", dest="mathjax_url",
+                   help="where the pages load MathJax 2.7 from (default: nbconvert's CDN)")
+    s.add_argument("--quiet", action="store_true", help="no line per notebook")
+    s.add_argument("--json", action="store_true")
     return ap
 
 
@@ -253,6 +270,31 @@ def _optimize(args):
     return out
 
 
+def _site(args):
+    """The ``site`` command: build the site, print its index and any warnings."""
+    from .site import build_site
+    if args.jobs < 1:
+        raise SystemExit2(f"--jobs {args.jobs}: run at least one notebook at a time")
+    if not np.isfinite(args.timeout) or args.timeout <= 0:
+        raise SystemExit2(f"--timeout {args.timeout:g}: must be a positive number of seconds")
+    _writable_folder(args.out)
+    say = None if args.quiet or args.json else (lambda line: print(line, file=sys.stderr))
+    res = build_site(args.out, source=args.source, fast=args.fast, jobs=args.jobs,
+                     timeout=args.timeout, allow_errors=args.allow_errors,
+                     mathjax_url=args.mathjax_url, progress=say)
+    out = {"index": str(Path(args.out) / "index.html"), "pages": len(res.pages),
+           "files": len(res.files()), "wall_s": round(res.wall, 1),
+           "execute_s": {k: round(v, 1) for k, v in res.seconds.items()},
+           "warnings": res.warnings}
+    if args.json:
+        print(to_json(out))
+    else:
+        print(f"site: {out['index']} ({out['pages']} notebook pages, {out['files']} files, "
+              f"{res.wall:.0f} s)")
+        for w in res.warnings:
+            print(f"warning: {w}")
+
+
 def _run(args):
     if args.command == "generate":
         from .model.symbolic import derive
@@ -320,6 +362,8 @@ def _run(args):
             for e in out["entries"]:
                 print(f"  {e['code']}/{e['model']}: {e['files']} files, "
                       f"{e['bytes'] / 1024:.0f} kB{'' if e['current'] else ' (old code)'}")
+    elif args.command == "site":
+        _site(args)
     elif args.command == "bench":
         from . import bench
         res = bench.run(args.only)

@@ -86,6 +86,11 @@ class WalkerError(BipedCourseError, ValueError):
     """An unknown walker name, or a walker module that is incomplete."""
 
 
+class SiteError(BipedCourseError, RuntimeError):
+    """The course site could not be built: a notebook that failed to execute (the
+    message names the notebook, the cell and its error), or no notebooks to build."""
+
+
 class CacheWarning(UserWarning):
     """A disk-cache entry was regenerated, or the cache moved to a temporary folder.
 
