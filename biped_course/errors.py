@@ -87,8 +87,11 @@ class WalkerError(BipedCourseError, ValueError):
 
 
 class SiteError(BipedCourseError, RuntimeError):
-    """The course site could not be built: a notebook that failed to execute (the
-    message names the notebook, the cell and its error), or no notebooks to build."""
+    """The course site could not be built.
+
+    Raised for a notebook that failed to execute (the message names the notebook, the
+    cell and its error), a folder with no notebooks, or a bad number of jobs or timeout.
+    """
 
 
 class CacheWarning(UserWarning):

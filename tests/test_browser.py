@@ -74,16 +74,21 @@ def test_dashboard_walks_in_the_browser(voila, tmp_path):
             img.wait_for(timeout=60_000)
             before = img.get_attribute("src")
             text_before = status.inner_text()
-            # move the 'torso lean' slider by keyboard, then press Walk
+            # the notebook opens on a torso lean of 0.05 rad, which falls (exercise 11.1):
+            # move the 'torso lean' slider by keyboard to 0.2 (PageUp: 5 steps of 0.01),
+            # then press Walk, and wait for a walk that walked
             handle = page.locator(".widget-slider", has_text="torso lean").locator(
                 ".noUi-handle").first
             handle.focus()
             for _ in range(3):
-                page.keyboard.press("ArrowRight")
+                page.keyboard.press("PageUp")
             walk.click()
             page.wait_for_function(
                 "([s]) => { const i = document.querySelector('.widget-output img');"
                 " return i && i.getAttribute('src') !== s; }", arg=[before], timeout=120_000)
+            page.wait_for_function(
+                "() => Array.from(document.querySelectorAll('.widget-html-content'))"
+                ".some(e => e.innerText.includes('walked the'))", timeout=120_000)
             page.wait_for_timeout(500)
             # the slider loop: one key release on the slider -> the walk -> a new figure
             # (measured, printed for the record; speed figures are not asserted here)

@@ -147,3 +147,100 @@ def test_site_builds_and_every_page_shows_in_the_browser(tmp_path):
     assert index_links == chapters, "index.html does not link every chapter in order"
     assert not problems, "pages with problems:\n" + "\n".join(
         f"  {page}: {'; '.join(bad)}" for page, bad in problems.items())
+
+
+# ---------------------------------------------------------------------------------------
+# the builder's parts, without a browser
+# ---------------------------------------------------------------------------------------
+def _notebook(path, *cells):
+    import nbformat
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell(c[3:]) if c.startswith("md:")
+                else nbformat.v4.new_code_cell(c) for c in cells]
+    path.parent.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, str(path))
+
+
+def test_links_between_notebooks_become_links_between_pages(tmp_path):
+    from biped_course.site import Page, _Links
+    nb = tmp_path / "notebooks"
+    pages = [Page(nb / "00_a.ipynb", "00_a.html", "A", "chapter"),
+             Page(nb / "05_lqr.ipynb", "05_lqr.html", "LQR", "chapter"),
+             Page(nb / "solutions" / "05_solutions.ipynb", "solutions/05_solutions.html",
+                  "S", "solution")]
+    links = _Links(tmp_path, pages)
+    chapter = ('<a href="05_lqr.ipynb#the-gain">x</a> <a href="../docs/errata.md">e</a> '
+               '<a href="solutions/05_solutions.ipynb">s</a> <a href="solutions/">all</a> '
+               '<a href="https://example.org/a.ipynb">out</a> <a href="#top">t</a>')
+    got = links.rewrite(chapter, "notebooks", "00_a.html")
+    assert got == ('<a href="05_lqr.html#the-gain">x</a> <a href="errata.html">e</a> '
+                   '<a href="solutions/05_solutions.html">s</a> '
+                   '<a href="solutions/index.html">all</a> '
+                   '<a href="https://example.org/a.ipynb">out</a> <a href="#top">t</a>')
+    got = links.rewrite('<a href="../05_lqr.ipynb">c</a> <a href="../../docs/errata.md">e</a>',
+                        "notebooks/solutions", "solutions/05_solutions.html")
+    assert got == '<a href="../05_lqr.html">c</a> <a href="../errata.html">e</a>'
+    assert links.warnings == []
+    assert links.rewrite('<a href="09_gone.ipynb">g</a>', "notebooks", "00_a.html") \
+        == '<a href="09_gone.ipynb">g</a>'
+    assert "09_gone.ipynb" in links.warnings[0] and "00_a.html" in links.warnings[0]
+
+
+def test_a_widget_output_becomes_a_note_and_a_snapshot():
+    import nbformat
+
+    from biped_course.site import WIDGET_STATE, WIDGET_VIEW, freeze_widgets
+    nb = nbformat.v4.new_notebook()
+    png = {"output_type": "display_data", "metadata": {},
+           "data": {"image/png": "iVBORw0KGgo=", "text/plain": "<figure>"}}
+    state = {"box": {"model_name": "VBoxModel", "state": {"children": [
+                 "IPY_MODEL_slider", "IPY_MODEL_status", "IPY_MODEL_out"]}},
+             "slider": {"model_name": "FloatSliderModel", "state": {"value": 0.2}},
+             "status": {"model_name": "HTMLModel", "state": {"value": "<b>5 steps</b>"}},
+             "out": {"model_name": "OutputModel", "state": {"outputs": [png]}}}
+    nb.metadata["widgets"] = {WIDGET_STATE: {"state": state}}
+    cell = nbformat.v4.new_code_cell("dash.widget")
+    cell.outputs = [nbformat.v4.new_output("execute_result", execution_count=1, data={
+        WIDGET_VIEW: {"model_id": "box"}, "text/plain": "VBox(...)"})]
+    nb.cells = [cell]
+    assert freeze_widgets(nb, "11_dashboard.ipynb") == 1
+    assert "widgets" not in nb.metadata
+    note, figure = cell.outputs
+    html = note["data"]["text/html"]
+    assert "running Python kernel" in html and "11_dashboard.ipynb" in html
+    assert "<b>5 steps</b>" in html and WIDGET_VIEW not in note["data"]
+    assert figure["data"]["image/png"] == "iVBORw0KGgo="
+
+
+def test_a_failing_notebook_fails_the_build_naming_notebook_cell_and_error(tmp_path):
+    src = tmp_path / "repo"
+    _notebook(src / "notebooks" / "00_start.ipynb", "md:# 0. Start", "x = 1")
+    _notebook(src / "notebooks" / "01_broken.ipynb", "md:# 1. Broken", "y = 2",
+              "1 / 0  # the culprit")
+    cmd = [sys.executable, "-m", "biped_course", "site", "--out", str(tmp_path / "site"),
+           "--source", str(src), "--jobs", "2"]
+    proc = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 2, proc.stderr
+    err = proc.stderr
+    assert "notebooks/01_broken.ipynb: cell 2" in err and "ZeroDivisionError" in err, err
+    assert "1 / 0  # the culprit" in err and "00_start" not in err.split("error:", 1)[1]
+    # with --allow-errors the page is built and shows the error; the build says so
+    proc = subprocess.run(cmd + ["--allow-errors"], cwd=ROOT, capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert "warning: notebooks/01_broken.ipynb: cell 2" in proc.stdout
+    page = (tmp_path / "site" / "01_broken.html").read_text()
+    assert "course-error" in page and "ZeroDivisionError" in page
+    index = (tmp_path / "site" / "index.html").read_text()
+    assert index.index("0. Start") < index.index("1. Broken")
+
+
+def test_site_flags_are_checked_before_any_work(tmp_path):
+    base = [sys.executable, "-m", "biped_course", "site", "--out", str(tmp_path / "s")]
+    for extra in (["--jobs", "0"], ["--timeout", "-1"]):
+        proc = subprocess.run(base + extra, cwd=ROOT, capture_output=True, text=True)
+        assert proc.returncode == 2 and "error:" in proc.stderr, proc.stderr
+    (tmp_path / "file").write_text("")
+    proc = subprocess.run([*base[:-1], str(tmp_path / "file" / "s")], cwd=ROOT,
+                          capture_output=True, text=True)
+    assert proc.returncode == 1 and "not a folder" in proc.stderr, proc.stderr

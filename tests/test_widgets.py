@@ -134,3 +134,39 @@ def test_dashboard_damping_slider_changes_the_walk():
     mis = d.result
     assert not mis.walker.model.losses and mis.walker.plant.params["b1"] == 2.0
     assert np.abs(mis.x_final - ref.x_final).max() > 1e-4
+
+
+def test_exercise_11_1_needs_the_student_to_act(capsys):
+    """The dashboard opens on a torso lean where walk3 falls; the check refuses the walk
+    until a changed setting walks the steps."""
+    from biped_course.course import exercises as ex
+    d = Dashboard("walk3", design=ex.DASHBOARD_START)
+    assert d.design_sliders["torso"].value == ex.DASHBOARD_START["torso"]
+    assert d.result is None                       # opening walks nothing
+    assert not ex.check_dashboard_walk(d, 10) and "press Walk" in capsys.readouterr().out
+    d.steps.value = 10
+    d.walk_button.click()
+    assert d.result.fell and d.result.n_steps < 10, d.status.value
+    assert not ex.check_dashboard_walk(d, 10) and "fell" in capsys.readouterr().out
+    d.design_sliders["torso"].value = 0.25        # a slider re-walks
+    assert d.result.n_steps == 10 and not d.result.fell, d.status.value
+    assert ex.check_dashboard_walk(d, 10)
+    assert "torso 0.05 -> 0.25" in capsys.readouterr().out
+    d.design_sliders["torso"].value = 0.05        # back where it opened: falls again
+    assert not ex.check_dashboard_walk(d, 10)
+    # the walker as released, pressed once: the check wants a change, not a click
+    plain = Dashboard("walk3")
+    plain.steps.value = 10
+    plain.walk_button.click()
+    assert plain.result.n_steps == 10
+    capsys.readouterr()
+    assert not ex.check_dashboard_walk(plain, 10, start={})
+    assert "settings the dashboard opened with" in capsys.readouterr().out
+    assert not ex.check_dashboard_walk(plain, 10)
+    assert "open the dashboard as the exercise does" in capsys.readouterr().out
+
+
+def test_dashboard_refuses_an_unknown_design_slider():
+    from biped_course.errors import DesignError
+    with pytest.raises(DesignError, match="no design slider \\['lean'\\].*torso"):
+        Dashboard("walk3", design={"lean": 0.1})

@@ -254,14 +254,28 @@ class Dashboard:
     Generate panel that writes the model modules.  Show ``dash.widget``; a button's
     error goes to the status line.
 
+    The settings a walk used are kept with it (``result_settings``, see
+    :meth:`settings`), and so are those the dashboard opened with (``start_settings``),
+    so that an exercise can tell whether the student changed anything.
+
     Parameters
     ----------
     gait : str, optional
         The registered gait to start with; it also sets the dof.
+    design : dict, optional
+        Start values of the gait's design sliders (e.g. ``{"torso": 0.05}``, the torso
+        lean [rad]) instead of the gait's own design; nothing walks until Walk.
+
+    Raises
+    ------
+    DesignError
+        If ``design`` names a slider the gait does not have.
     """
 
-    def __init__(self, gait="walk3"):
+    def __init__(self, gait="walk3", design=None):
         import ipywidgets as W
+
+        from ..errors import DesignError
 
         from .. import gait as gaits
         from ..control.outputs import OutputFamily
@@ -359,6 +373,19 @@ class Dashboard:
             s.observe(self._slider_moved, names="value")
         self._loading = False
         self._gait_changed()
+        if design:
+            unknown = sorted(set(design) - set(self._spec.sliders))
+            if unknown:
+                raise DesignError(f"{gait} has no design slider {unknown}; its sliders are "
+                                  f"{sorted(self._spec.sliders)}")
+            self._loading = True                  # a start value is not a slider move
+            try:
+                for key, value in design.items():
+                    self.design_sliders[key].value = float(value)
+            finally:
+                self._loading = False
+        self.result_settings = None
+        self.start_settings = self.settings()
         self.widget = W.VBox([
             W.HBox([self.dof, self.gait, self.coords_note]),
             W.HBox([self.q0, self.dq0]),
@@ -519,11 +546,13 @@ class Dashboard:
         """
         w = self.walker()
         q0, dq0 = self.initial_state(w)
+        settings = self.settings()
         Tsim = self.Tsim.value or None
         self._say("walking ...")
         self.result = r = w.walk(self.steps.value, q0, dq0, Tsim=Tsim, tstep=self.tstep.value,
                                  Ts=self.Ts.value, method=self.solver.value,
                                  rtol=self.rtol.value, atol=self.atol.value, progress=False)
+        self.result_settings = settings
         ok = r.outcome.ok
         if len(r.t):
             self.show_gait()
@@ -532,6 +561,26 @@ class Dashboard:
         self._say(f"{r.n_steps} steps in {r.t_final:.2f} s, {r.speed:.2f} m/s "
                   f"(computed in {r.wall_s:.2f} s): {r.stop_reason}", ok=ok)
         return r
+
+    def settings(self):
+        """What a walk depends on, as the dashboard stands now.
+
+        Returns
+        -------
+        dict
+            ``gait``; the gait's design sliders by key (``torso``, ``step_angle``, ...);
+            ``mass_scale``, ``leg_scale``, ``zmax``, ``vmax``, ``umax``, ``damping``,
+            ``damping_known``; the boxes ``q0``, ``dq0`` (text), ``Ts``, ``tstep``,
+            ``Tsim``; ``solver``, ``rtol``, ``atol``.
+        """
+        out = {"gait": self.gait.value}
+        out.update({k: float(self.design_sliders[k].value) for k in self._spec.sliders})
+        for k in ("mass_scale", "leg_scale", "zmax", "vmax", "umax", "damping", "Ts",
+                  "tstep", "Tsim", "rtol", "atol"):
+            out[k] = float(getattr(self, k).value)
+        out.update(damping_known=bool(self.damping_known.value), q0=self.q0.value,
+                   dq0=self.dq0.value, solver=self.solver.value)
+        return out
 
     def _need_result(self):
         if self.result is None or len(self.result.t) == 0:
