@@ -649,9 +649,13 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
                                                 _bar(pages, None, "errata.html")),
                                          encoding="utf-8")
     else:
-        warnings.append(f"{ERRATA} not found: the site has no errata page")
+        warnings.append(f"{ERRATA} not found: the errata page says so")
+        (out / "errata.html").write_text(_shell(
+            "Errata of the thesis", f"<h1>Errata</h1><p><code>{ERRATA}</code> was not found "
+            "when this site was built.</p>", _bar(pages, None, "errata.html")),
+            encoding="utf-8")
     (out / "solutions" / "index.html").write_text(_solutions_index(pages), encoding="utf-8")
-    (out / "index.html").write_text(_index(pages, fast, errata.exists()), encoding="utf-8")
+    (out / "index.html").write_text(_index(pages, fast), encoding="utf-8")
     warnings.extend(links.warnings)
     return SiteResult(out, pages, seconds, warnings, time.perf_counter() - t_start)
 
@@ -664,7 +668,7 @@ def _solutions_index(pages):
     return _shell("Solutions", body, _bar(pages, None, "solutions/index.html"))
 
 
-def _index(pages, fast, has_errata):
+def _index(pages, fast):
     chapters = "\n".join(f"<li><a href='{html.escape(p.href)}'>{html.escape(p.title)}</a></li>"
                          for p in pages if p.kind == "chapter")
     sols = "\n".join(f"<li><a href='{html.escape(p.href)}'>{html.escape(p.title)}</a></li>"
@@ -685,10 +689,10 @@ JupyterLab to use them.</p>
 <ul>
 {sols}
 </ul>
-{"<h2>Errata</h2><p><a href='errata.html'>What re-deriving the thesis found wrong</a>.</p>"
- if has_errata else ""}
+<h2>Errata</h2>
+<p><a href='errata.html'>What re-deriving the thesis found wrong</a>.</p>
 """
     return _shell("Walking robots: dynamics and control", body,
                   "<nav class='course-bar'><a class='course-home' href='index.html'>"
                   "Walking robots: the course</a> <a href='solutions/index.html'>Solutions</a>"
-                  + (" <a href='errata.html'>Errata</a>" if has_errata else "") + "</nav>")
+                  " <a href='errata.html'>Errata</a></nav>")
