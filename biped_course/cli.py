@@ -125,7 +125,8 @@ def build_parser():
     s.add_argument("--source", help="the repository to build from (default: the one "
                                     "the package was loaded from)")
     s.add_argument("--mathjax-url", dest="mathjax_url",
-                   help="where the pages load MathJax 2.7 from (default: nbconvert's CDN)")
+                   help="where the pages load MathJax 2.7 from (default: a copy in the site, "
+                        "from jupyter-server-mathjax)")
     s.add_argument("--quiet", action="store_true", help="no line per notebook")
     s.add_argument("--json", action="store_true")
     return ap

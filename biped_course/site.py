@@ -17,10 +17,10 @@ nbconvert's ``lab`` HTML template.  The pages need nothing but a browser:
   the solutions and the errata; every page has a bar with the index, the previous and
   the next chapter.
 
-Equations are typeset by MathJax, which no installed package ships: the pages load it
-from nbconvert's default CDN address unless ``mathjax_url`` names another copy (for
-example Debian's ``libjs-mathjax``, ``file:///usr/share/javascript/mathjax/MathJax.js
-?config=TeX-AMS_CHTML-full,Safe``).  Offline, equations show as their LaTeX source.
+Equations are typeset by MathJax 2.7, copied into the site (``DIR/mathjax/``) from the
+``jupyter-server-mathjax`` package, so the pages typeset their equations offline too;
+``mathjax_url`` names another copy instead (nbconvert's CDN address is the fallback
+when the package is missing).
 
 A notebook that fails to execute fails the build with a :class:`~biped_course.errors.
 SiteError` that names the notebook, the cell and its error, unless errors are allowed,
@@ -42,7 +42,9 @@ from .errors import SiteError
 REPOSITORY = Path(__file__).resolve().parent.parent
 #: the errata page's source, relative to the repository
 ERRATA = "docs/errata.md"
-#: nbconvert's MathJax 2.7 default, kept so the page's MathJax configuration applies
+#: the MathJax configuration the pages load (TeX input, HTML-CSS output, Safe mode)
+MATHJAX_CONFIG = "TeX-AMS-MML_HTMLorMML-full,Safe"
+#: nbconvert's MathJax 2.7 default, used when jupyter-server-mathjax is not installed
 MATHJAX_CDN = ("https://cdnjs.cloudflare.com/ajax/libs/mathjax/2.7.7/latest.js"
                "?config=TeX-AMS_CHTML-full,Safe")
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
@@ -528,14 +530,28 @@ def render_markdown(text):
 # ---------------------------------------------------------------------------------------
 # the build
 # ---------------------------------------------------------------------------------------
-def _exporter(mathjax_url):
+def _exporter():
     import jinja2
     from nbconvert import HTMLExporter
-    exp = HTMLExporter(template_name="lab",
-                       extra_loaders=[jinja2.DictLoader({"course_page.html.j2": _TEMPLATE})],
-                       template_file="course_page.html.j2", embed_images=True)
-    exp.mathjax_url = mathjax_url or MATHJAX_CDN
-    return exp
+    return HTMLExporter(template_name="lab",
+                        extra_loaders=[jinja2.DictLoader({"course_page.html.j2": _TEMPLATE})],
+                        template_file="course_page.html.j2", embed_images=True)
+
+
+def _mathjax(out, mathjax_url):
+    """Where a page at a given depth in the site loads MathJax from: ``mathjax_url``
+    when given, else a copy of jupyter-server-mathjax's MathJax 2.7 in ``out/mathjax``,
+    else nbconvert's CDN address."""
+    if mathjax_url:
+        return lambda depth: mathjax_url
+    try:
+        import jupyter_server_mathjax
+    except ImportError:
+        return lambda depth: MATHJAX_CDN
+    import shutil
+    static = Path(jupyter_server_mathjax.__file__).parent / "static"
+    shutil.copytree(static, Path(out) / "mathjax", dirs_exist_ok=True)
+    return lambda depth: "../" * depth + f"mathjax/MathJax.js?config={MATHJAX_CONFIG}"
 
 
 def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=False,
@@ -558,7 +574,8 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
     allow_errors : bool, optional
         Build the pages of notebooks that raise (showing the error) instead of failing.
     mathjax_url : str, optional
-        Where the pages load MathJax 2.7 from; default nbconvert's CDN address.
+        Where the pages load MathJax 2.7 from; default a copy in ``out/mathjax`` (from
+        jupyter-server-mathjax), or nbconvert's CDN address without that package.
     progress : callable, optional
         Called with one line of text per notebook executed.
 
@@ -624,7 +641,8 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
                         + "\n  ".join(failures))
 
     links = _Links(root, pages)
-    exporter = _exporter(mathjax_url)
+    exporter = _exporter()
+    mathjax = _mathjax(out, mathjax_url)
     warnings = []
     for i, p in enumerate(pages):
         nb = executed[p.href]
@@ -635,6 +653,7 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
         nb.metadata["title"] = p.title
         resources = {"metadata": {"path": str(p.source.parent), "name": p.source.stem},
                      "course_css": _CSS, "course_bar": _BAR_SLOT}
+        exporter.mathjax_url = mathjax(p.href.count("/"))
         body, _ = exporter.from_notebook_node(nb, resources=resources)
         body = links.rewrite(body, posixpath.dirname(names[p.href]), p.href)
         body = body.replace(_BAR_SLOT, _bar(pages, i, p.href), 1)

@@ -12,6 +12,7 @@ offline.
 Building executes every notebook (chapters and solutions) once more, two at a time: a few
 minutes.  The build and the page checks are one test so that the site is built once."""
 import functools
+import json
 import http.server
 import re
 import subprocess
@@ -68,7 +69,8 @@ _PAGE_FACTS = """() => {
       src: (i.getAttribute('src') || '').slice(0, 60), ok: i.complete && i.naturalWidth > 0}));
   const outputs = Array.from(document.querySelectorAll('.jp-OutputArea-output'))
       .map(o => o.innerText);
-  return {imgs: imgs, outputs: outputs,
+  const math = document.querySelectorAll('.MathJax, .MathJax_Display, .MathJax_SVG').length;
+  return {imgs: imgs, outputs: outputs, math: math,
           errors: document.querySelectorAll('.course-error').length,
           text: document.body ? document.body.innerText : '',
           links: Array.from(document.querySelectorAll('a[href]')).map(a => a.href),
@@ -77,9 +79,19 @@ _PAGE_FACTS = """() => {
 }"""
 
 
-def check_site(folder):
+def _has_display_math(page, source):
+    """Whether the notebook behind a page has display math ($$) in its markdown."""
+    nb = Path(source) / "notebooks" / Path(page).with_suffix(".ipynb")
+    if not nb.exists():
+        return False
+    cells = json.loads(nb.read_text())["cells"]
+    return any("$$" in "".join(c["source"]) for c in cells if c["cell_type"] == "markdown")
+
+
+def check_site(folder, source=ROOT):
     """Open every page of a built site in Chromium; return {page: [problem, ...]} and the
-    chapter links of index.html."""
+    chapter links of index.html.  Pages whose notebook has display math must show it
+    typeset by the site's own MathJax (the browser reaches nothing else)."""
     from playwright.sync_api import sync_playwright
     folder = Path(folder)
     pages = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*.html"))
@@ -101,7 +113,19 @@ def check_site(folder):
                         bad.append(f"did not load: {response and response.status}")
                         continue
                     page.wait_for_timeout(200)      # the animations' scripts set frame 0
+                    has_math = _has_display_math(name, source)
+                    if has_math:
+                        # MathJax, copied into the site, typesets offline: wait for its queue
+                        try:
+                            page.wait_for_function("() => window.MathJax && MathJax.Hub",
+                                                   timeout=30_000)
+                            page.evaluate("() => new Promise(r => MathJax.Hub.Queue(r))")
+                        except Exception as exc:                   # noqa: BLE001
+                            bad.append(f"MathJax did not load: {exc}")
                     facts = page.evaluate(_PAGE_FACTS)
+                    if has_math and (not facts["math"] or "$$" in facts["text"]):
+                        bad.append(f"equations not typeset ({facts['math']} typeset, "
+                                   f"raw $$ left: {'$$' in facts['text']})")
                     bad += [f"image not shown: {i['src']!r}" for i in facts["imgs"]
                             if not i["ok"]]
                     if facts["errors"]:
