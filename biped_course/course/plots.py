@@ -146,6 +146,170 @@ def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
     return fig
 
 
+# -- chapters 5 and 6: poles, the swing foot, RK4's stability, the damping sweep ------
+def pole_map(sets, ax=None, title="closed-loop poles"):
+    """Poles in the complex plane, one marker style per set (thesis (2.135)-(2.137)).
+
+    Parameters
+    ----------
+    sets : dict of str to array_like
+        Label -> poles [1/s] (real or complex).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 6 x 3.5 inch figure.
+    title : str, optional
+        The axes' title.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes (Re s and Im s in [1/s]).
+    """
+    ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(6, 3.5))[1]
+    styles = [dict(marker="x", ms=11, mew=2, ls="none"),
+              dict(marker="o", ms=10, mfc="none", mew=1.5, ls="none"),
+              dict(marker="+", ms=13, mew=2, ls="none"),
+              dict(marker="s", ms=8, mfc="none", mew=1.5, ls="none")]
+    for k, (label, poles) in enumerate(sets.items()):
+        p = np.atleast_1d(np.asarray(poles, complex))
+        ax.plot(p.real, p.imag, label=label, color=f"C{k}", **styles[k % len(styles)])
+    ax.axvline(0, color="0.5", lw=0.8)
+    ax.axhline(0, color="0.8", lw=0.6)
+    ax.set_xlabel("Re s [1/s]")
+    ax.set_ylabel("Im s [1/s]")
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def swing_foot_height(res, step, ax=None):
+    """The swing foot's height during one step of a walk, with its impact marked.
+
+    The guard of the hybrid system is this height crossing zero going down, beyond
+    the dead zone (thesis 3.3, (2.75)).
+
+    Parameters
+    ----------
+    res : WalkResult
+        The walk.
+    step : int
+        The step (0 for the first).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 7 x 3 inch figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes (t [s], height [mm]).
+
+    Raises
+    ------
+    SimulationError
+        If the walk has no such step.
+    """
+    from ..errors import SimulationError
+    k = res.step == step
+    if not np.any(k):
+        raise SimulationError(f"step {step}: the walk has steps 0..{int(res.step.max())}")
+    ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(7, 3))[1]
+    w = res.walker
+    P = res.points[k]
+    sw = w.model.swing_foot_index
+    t = res.t[k]
+    ax.plot(t, P[:, sw, 1] * 1000, label="swing foot height $y_{end}$")
+    dead = P[:, sw, 0] - P[:, 0, 0] <= w.x_dead
+    ax.fill_between(t, 0, 1, where=dead, color="C1", alpha=0.15,
+                    transform=ax.get_xaxis_transform(),
+                    label="crossing ignored: $x_{end} \\leq x_{dead}$")
+    if step < len(res.impact_times):
+        ax.axvline(res.impact_times[step], color="C3", ls="--", lw=1, label="impact")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("height [mm]")
+    ax.legend(fontsize=8)
+    ax.set_title(f"step {step + 1}: the guard $y_{{end}} = 0$ (dead zone "
+                 f"$x_{{dead}}$ = {w.x_dead:.3f} m)")
+    return ax
+
+
+def rk4_stability(points=None, ax=None, extent=(-4.0, 1.0, -3.5, 3.5)):
+    """RK4's region of absolute stability |R(z)| <= 1 in the complex plane, z = lambda Ts.
+
+    R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24; the region is shaded, explicit Euler's
+    disc |1 + z| <= 1 is drawn for comparison, and any given z = lambda Ts marked.
+
+    Parameters
+    ----------
+    points : dict of str to array_like, optional
+        Label -> values of z = lambda Ts to mark.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new 8 x 4.5 inch figure.
+    extent : tuple of float, optional
+        (Re min, Re max, Im min, Im max) of the plot.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes (Re z and Im z, dimensionless).
+    """
+    ax = _axes(ax) if ax is not None else _fig(1, 1, figsize=(8, 4.5))[1]
+    x0, x1, y0, y1 = extent
+    X, Y = np.meshgrid(np.linspace(x0, x1, 401), np.linspace(y0, y1, 401))
+    Z = X + 1j * Y
+    R = np.abs(1 + Z + Z ** 2 / 2 + Z ** 3 / 6 + Z ** 4 / 24)
+    ax.contourf(X, Y, R, levels=[0, 1], colors=["C0"], alpha=0.25)
+    ax.contour(X, Y, R, levels=[1], colors=["C0"], linewidths=1.5)
+    ax.contour(X, Y, np.abs(1 + Z), levels=[1], colors=["0.4"], linestyles="--",
+               linewidths=1)
+    ax.plot([], [], color="C0", lw=6, alpha=0.4, label="RK4: $|R(z)| \\leq 1$")
+    ax.plot([], [], color="0.4", ls="--", label="explicit Euler: $|1 + z| \\leq 1$")
+    for k, (label, z) in enumerate((points or {}).items()):
+        z = np.atleast_1d(np.asarray(z, complex))
+        ax.plot(z.real, z.imag, "x", ms=9, mew=2, color=f"C{k + 1}", label=label)
+    ax.axhline(0, color="0.6", lw=0.6)
+    ax.axvline(0, color="0.6", lw=0.6)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re z,  z = $\\lambda T_s$")
+    ax.set_ylabel("Im z")
+    ax.legend(fontsize=8, loc="center left", bbox_to_anchor=(1.02, 0.5))
+    ax.set_title("where one RK4 step does not amplify a mode")
+    return ax
+
+
+def damping_sweep(sweeps, axes=None):
+    """Cost of transport and peak torque against the joint damping b, one line per gait.
+
+    Parameters
+    ----------
+    sweeps : dict of str to dict
+        Gait name -> the result of :func:`biped_course.gait.damping_sweep` (arrays
+        ``b``, ``cot`` and ``peak_torque``).
+    axes : sequence of two matplotlib.axes.Axes, optional
+        Where to draw; None makes a new 9 x 3 inch figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (b [N m s/rad]; cost of transport, dimensionless; torque [N m]).
+    """
+    if axes is None:
+        fig, axes = _fig(1, 2, figsize=(9, 3))
+    for name, sw in sweeps.items():
+        axes[0].plot(sw["b"], sw["cot"], "o-", label=name)
+        axes[1].plot(sw["b"], sw["peak_torque"], "o-", label=name)
+    axes[0].set(xlabel="b [N m s/rad]", ylabel="cost of transport [-]",
+                title="positive motor work per weight and distance")
+    axes[1].set(xlabel="b [N m s/rad]", ylabel="peak |u| [N m]", title="peak motor torque")
+    for a in axes:
+        a.legend(fontsize=8)
+        a.grid(alpha=0.3)
+    fig = axes[0].figure
+    fig.tight_layout()
+    return fig
+
+
 def strobe(res, every=0.05, ax=None, cog=True):
     """The gait strobe (the GUI's Gait): stick figures of the walk at fixed intervals.
 
