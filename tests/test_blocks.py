@@ -129,3 +129,19 @@ def test_bad_input_is_refused():
         d.check()
     with pytest.raises(DesignError, match="side"):
         d.blocks["flow"].side("middle")
+
+
+def test_chapter_figures_of_poles_and_rk4_stability():
+    """The figure helpers chapters 5 and 6 call: labelled, one marker set per group."""
+    import numpy as np
+
+    from biped_course.course import plots
+    ax = plots.pole_map({"a": [-1, -2], "b": np.array([-3 + 1j, -3 - 1j])})
+    assert [ln.get_label() for ln in ax.lines if not ln.get_label().startswith("_")] == ["a", "b"]
+    assert ax.get_xlabel() == "Re s [1/s]" and ax.get_title()
+    plt.close(ax.figure)
+    ax = plots.rk4_stability({"lambda Ts": [-0.014, -3.5]})
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("RK4" in t for t in labels) and "lambda Ts" in labels
+    assert ax.get_xlabel() and ax.get_ylabel() and ax.get_title()
+    plt.close(ax.figure)
