@@ -25,6 +25,9 @@ from biped_course.control import lqr
     lambda: ex.check_step_period(0.5),
     lambda: ex.check_stability([1.1, 0.2], True),
     lambda: ex.check_compass_period(0.5),
+    lambda: ex.check_delta_zero_sq(0.5),
+    lambda: ex.check_delta_zero_sq("big"),
+    lambda: ex.check_zeta_star(100.0),
     lambda: ex.check_total_mass(20),
     lambda: ex.check_knee_clearance(0.0),
     lambda: ex.check_torque_limit(80.0),
@@ -54,3 +57,22 @@ def test_right_answers_pass():
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
+
+
+def test_zero_dynamics_checks(capsys):
+    """Chapter 8: the right delta_zero^2 and zeta* pass; the usual slips are named."""
+    from biped_course import gait
+    from biped_course.control import hzd
+    zd = hzd.zero_dynamics(gait.walk3_hzd.model(), gait.spec("walk3_hzd").outputs(step_angle=0.26))
+    assert ex.check_delta_zero_sq(zd.delta_zero_sq)
+    assert ex.check_zeta_star(-zd.V_zero / (1 - zd.delta_zero_sq))
+    capsys.readouterr()
+    assert not ex.check_delta_zero_sq(zd.delta_zero)
+    assert "square it" in capsys.readouterr().out
+    default = hzd.zero_dynamics(gait.walk3_hzd.model(), gait.spec("walk3_hzd").outputs())
+    assert not ex.check_delta_zero_sq(default.delta_zero_sq)
+    assert "step_angle=0.26" in capsys.readouterr().out
+    assert not ex.check_zeta_star(-zd.V_zero)
+    assert "1 - delta_zero^2" in capsys.readouterr().out
+    assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
+    assert "post-impact" in capsys.readouterr().out

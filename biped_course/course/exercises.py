@@ -502,6 +502,107 @@ def check_compass_period(T):
                          "find the fixed point with poincare.fixed_point and read .period")
 
 
+# -- chapter 8: zero dynamics -----------------------------------------------------------
+#: the design of exercises 8.1 and 8.2: walk3_hzd's constraints at another step angle
+EXERCISE_8_DESIGN = {"step_angle": 0.26, "torso": 0.3, "lead": 0.05}
+
+
+def _zero_dynamics_8(design=None):
+    """The hybrid zero dynamics of walk3_hzd's constraints at the exercises' design."""
+    from ..control.hzd import zero_dynamics
+    from ..gait import spec, walk3_hzd
+    d = {**EXERCISE_8_DESIGN, **(design or {})}
+    return zero_dynamics(walk3_hzd.model(), spec("walk3_hzd").outputs(**d))
+
+
+def check_delta_zero_sq(delta_zero_sq, step_angle=0.26):
+    """Chapter 8: delta_zero^2 of walk3's constraints made impact invariant.
+
+    The hybrid zero dynamics (Westervelt, Grizzle and Koditschek 2003) of
+    ``gait.spec("walk3_hzd").outputs(step_angle=step_angle)`` (torso lean 0.3 rad, lead
+    0.05 rad).  Accepts a number and compares it with the package's delta_zero^2 to
+    within 1e-3, so that the largest eigenvalue of the full return map is accepted
+    too; the feedback recognizes delta_zero unsquared, the default design's value and
+    the point-mass estimate cos^2(2a).
+
+    Parameters
+    ----------
+    delta_zero_sq : float
+        The student's delta_zero^2 (dimensionless).
+    step_angle : float, optional
+        Half the range of the phase variable [rad] of the design asked for.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    v, bad = _scalar(delta_zero_sq, "delta_zero_sq")
+    if v is None:
+        return bad
+    zd = _zero_dynamics_8({"step_angle": step_angle})
+    ref = zd.delta_zero_sq
+    if abs(v - ref) < 1e-3:
+        return _report(True, f"right: delta_zero^2 = {ref:.5f}; each step keeps "
+                             f"{100 * ref:.1f} % of a deviation from the periodic orbit")
+    if abs(v - zd.delta_zero) < 1e-3:
+        return _report(False, "that is delta_zero, the gain on the angular momentum; the map "
+                              "acts on zeta = sigma^2 / 2, so square it")
+    default = _zero_dynamics_8({"step_angle": 0.3}).delta_zero_sq
+    if abs(v - default) < 1e-3:
+        return _report(False, "that is the value for walk3_hzd's own step angle 0.3 rad: build "
+                              f"the outputs with step_angle={step_angle}")
+    if abs(v - np.cos(2 * step_angle) ** 2) < 1e-3:
+        return _report(False, "that is the point-mass estimate cos^2(2a); the robot's legs "
+                              "and torso have mass too: use hzd.zero_dynamics")
+    return _report(False, "build the model with gait.walk3_hzd.model() and read "
+                          "hzd.zero_dynamics(model, outputs).delta_zero_sq")
+
+
+def check_zeta_star(zeta_star, step_angle=0.26):
+    """Chapter 8: the fixed point zeta* of the restricted Poincare map.
+
+    zeta* = -V_zero / (1 - delta_zero^2) for the design of :func:`check_delta_zero_sq`.
+    Accepts a number and compares it with the package's value to 0.1 %; the feedback
+    recognizes -V_zero alone, the formula with delta_zero unsquared and the
+    post-impact value delta_zero^2 zeta*.
+
+    Parameters
+    ----------
+    zeta_star : float
+        The student's pre-impact zeta* [(kg m^2/s)^2].
+    step_angle : float, optional
+        Half the range of the phase variable [rad] of the design asked for.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    v, bad = _scalar(zeta_star, "zeta_star")
+    if v is None:
+        return bad
+    zd = _zero_dynamics_8({"step_angle": step_angle})
+    ref = zd.zeta_star
+
+    def near(x):
+        return abs(v - x) <= 1e-3 * abs(x)
+    if near(ref):
+        return _report(True, f"right: zeta* = {ref:.2f} (kg m^2/s)^2, the pre-impact "
+                             f"angular momentum {np.sqrt(2 * ref):.2f} kg m^2/s")
+    if near(-zd.V_zero):
+        return _report(False, "that is -V_zero, what one stance phase adds; at the fixed point "
+                              "it balances what the impact takes: divide by 1 - delta_zero^2")
+    if near(-zd.V_zero / (1 - zd.delta_zero)):
+        return _report(False, "the impact multiplies zeta = sigma^2 / 2 by delta_zero^2, not "
+                              "delta_zero")
+    if near(zd.delta_zero_sq * ref):
+        return _report(False, "that is the post-impact value delta_zero^2 zeta*; the map's "
+                              "section is just before the impact")
+    return _report(False, "solve zeta = delta_zero^2 zeta - V_zero with the numbers of "
+                          "hzd.zero_dynamics(model, outputs)")
+
+
 # -- chapter 9: five links -------------------------------------------------------------
 def check_total_mass(M):
     """Chapter 9: RABBIT's total mass.

@@ -382,6 +382,440 @@ def phase_portrait(k, trajectory=None, ax=None, lim=None):
     return ax
 
 
+# ---------------------------------------------------------------------------
+# zero dynamics and virtual constraints (chapter 8)
+# ---------------------------------------------------------------------------
+def phase_plane(f, xlim, ylim, trajectories=None, ax=None, labels=("x", "dx/dt"),
+                title=None, density=1.0):
+    """Phase plane of a second-order system x'' = f(x, x'), as a stream plot.
+
+    Used for the zero dynamics of the thesis's outputs (2.113), a 2-D system in the
+    free coordinate and its rate.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x, v)`` -> the acceleration x'' (vectorized over numpy arrays).
+    xlim, ylim : tuple of float
+        The plotted ranges of x and of its rate v = x'.
+    trajectories : dict, optional
+        Label -> (x, v) arrays to draw over the stream lines, for example
+        separatrices or a simulated motion.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+    labels : tuple of str, optional
+        Axis labels (with units) of x and v.
+    title : str, optional
+        The title.
+    density : float, optional
+        Density of the stream lines.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    ax = ax if ax is not None else _fig(1, 1, figsize=(6, 4))[1]
+    X, V = np.meshgrid(np.linspace(*xlim, 41), np.linspace(*ylim, 41))
+    A = np.asarray(f(X, V), float) * np.ones_like(X)
+    ax.streamplot(X, V, V, A, color="0.65", density=density, linewidth=0.8, arrowsize=0.8)
+    ax.plot([], [], color="0.65", lw=0.8, label="flow of the zero dynamics")
+    for k, (name, (x, v)) in enumerate((trajectories or {}).items()):
+        ax.plot(x, v, color=f"C{k}", lw=1.8, label=name)
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.legend(fontsize=8, loc="upper left")
+    if title:
+        ax.set_title(title)
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def _leg_angle(hip, foot):
+    """Angle of hip -> foot from the downward vertical, positive with the foot ahead."""
+    d = foot - hip
+    return np.arctan2(d[:, 0], -d[:, 1])
+
+
+def swing_leg(results, labels, t_max=None, axes=None):
+    """Why constant references cannot swing the leg: swing-foot height and leg angles.
+
+    For each walk, over time: the swing foot's height; each leg's angle at the hip
+    from the downward vertical, positive with its foot ahead of the hip (swing leg
+    solid, stance leg dashed); and the angle between the legs (swing minus stance).
+    A step needs the swing leg to sweep from behind the hip to ahead of it with the
+    foot above the ground; errata 5 and 9.  Lines break at impacts (the legs swap).
+
+    Parameters
+    ----------
+    results : sequence of WalkResult
+        The walks.
+    labels : sequence of str
+        One legend label per walk.
+    t_max : float, optional
+        Plot up to this time [s]; None for the whole of each walk.
+    axes : sequence of three matplotlib.axes.Axes, optional
+        Axes for the height, the leg angles and the inter-leg angle; None makes a new
+        figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (time t [s] on every panel).
+
+    Raises
+    ------
+    ValueError
+        If ``results`` and ``labels`` differ in length.
+    """
+    if len(results) != len(labels):
+        raise ValueError(f"{len(results)} walks but {len(labels)} labels")
+    if axes is None:
+        fig, axes = _fig(3, 1, figsize=(8, 7.5), sharex=True)
+    ax_h, ax_l, ax_a = axes
+    for k, (res, name) in enumerate(zip(results, labels)):
+        m = res.walker.model
+        P = res.points
+        n = len(res.t) if t_max is None else int(np.sum(res.t <= t_max))
+        hip, foot, stance = P[:n, m.hip], P[:n, m.swing_foot_index], P[:n, 0]
+        b_sw = np.degrees(_leg_angle(hip, foot))
+        b_st = np.degrees(_leg_angle(hip, stance))
+        cut = np.flatnonzero(np.diff(res.step[:n])) + 1
+
+        def broken(v):
+            return np.insert(v, cut, np.nan)
+        t, col = broken(res.t[:n]), f"C{k}"
+        ax_h.plot(t, broken(1000 * foot[:, 1]), color=col, lw=1.4, label=name)
+        ax_l.plot(t, broken(b_sw), color=col, lw=1.4)
+        ax_l.plot(t, broken(b_st), color=col, lw=1, ls="--")
+        ax_a.plot(t, broken(b_sw - b_st), color=col, lw=1.4, label=name)
+    ax_h.set_ylabel("swing foot height [mm]")
+    ax_h.set_title("constant references against virtual constraints: does the leg swing?")
+    ax_l.set_ylabel("leg angle from vertical\n[deg], foot ahead > 0")
+    ax_a.set_ylabel("inter-leg angle [deg]\n(swing minus stance)")
+    ax_a.set_xlabel("t [s]")
+    ax_l.plot([], [], color="k", lw=1.4, label="swing leg")
+    ax_l.plot([], [], color="k", lw=1, ls="--", label="stance leg")
+    for ax in axes:
+        ax.axhline(0, color="k", lw=0.8)
+        ax.legend(fontsize=7, loc="upper right")
+        ax.grid(alpha=0.3)
+    fig = ax_h.figure
+    fig.tight_layout()
+    return fig
+
+
+def bezier_basis(M, ax=None):
+    """The Bezier basis polynomials b_k(s) = C(M, k) s^k (1 - s)^(M - k), k = 0..M.
+
+    Parameters
+    ----------
+    M : int
+        The degree (at least 1).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (s from 0 to 1, b_k dimensionless).
+
+    Raises
+    ------
+    ValueError
+        For a degree below 1.
+    """
+    from math import comb
+    M = int(M)
+    if M < 1:
+        raise ValueError(f"Bezier degree M = {M}: it must be at least 1")
+    ax = ax if ax is not None else _fig(1, 1, figsize=(6, 3.5))[1]
+    s = np.linspace(0, 1, 201)
+    for k in range(M + 1):
+        b = comb(M, k) * s ** k * (1 - s) ** (M - k)
+        ax.plot(s, b, lw=1.6, label=f"$b_{{{k}}}(s)$")
+        ax.plot(k / M, comb(M, k) * (k / M) ** k * (1 - k / M) ** (M - k), "o",
+                color=f"C{k}", ms=4)
+    ax.plot(s, sum(comb(M, k) * s ** k * (1 - s) ** (M - k) for k in range(M + 1)),
+            "k--", lw=1, label="sum (= 1)")
+    ax.set_xlabel("normalized phase s")
+    ax.set_ylabel("$b_k(s)$")
+    ax.set_title(f"Bezier basis of degree M = {M} (dots: each at its peak, s = k/M)")
+    ax.legend(fontsize=8, ncol=2, loc="center right")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def bezier(out, axes=None, samples=201):
+    """Each virtual constraint's desired curve h_d(s), with its coefficients as control points.
+
+    The coefficient alpha_k is drawn at s = k/M; the dashed control polygon shows
+    the end values (alpha_0, alpha_M) and the end slopes (along the first and last
+    segments) that the curve takes from its coefficients.
+
+    Parameters
+    ----------
+    out : VirtualConstraints
+        Bezier virtual constraints (degree at least 1).
+    axes : sequence of matplotlib.axes.Axes, optional
+        One axes per output; None makes a new figure.
+    samples : int, optional
+        Points along each curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (s on the x axes, the desired angles [rad] on the y axes).
+
+    Raises
+    ------
+    ValueError
+        For constant references (degree 0: no curve to draw).
+    """
+    from ..control.outputs import bezier as _bezier
+    al = np.asarray(out.alpha, float)
+    M = al.shape[1] - 1
+    if M < 1:
+        raise ValueError("constant references (Bezier degree 0) have no curve to draw")
+    if axes is None:
+        fig, axes = _fig(1, out.m, figsize=(4.2 * out.m, 3.4))
+    axes = np.atleast_1d(axes)
+    s = np.linspace(0, 1, samples)
+    h = np.array([_bezier(al, sk)[0] for sk in s])
+    for i, ax in enumerate(axes):
+        ax.plot(s, h[:, i], color="C0", lw=2, label="$h_d(s)$")
+        ax.plot(np.arange(M + 1) / M, al[i], "s--", color="C3", ms=6, lw=1,
+                label=r"control points $(k/M,\ \alpha_k)$")
+        ax.set_xlabel("normalized phase s")
+        ax.set_ylabel(f"{out.names[i]} [rad]")
+        ax.set_title(f"output {i + 1}: {out.names[i]}", fontsize=10)
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3)
+    fig = axes[0].figure
+    fig.tight_layout()
+    return fig
+
+
+def restricted_map(zd, zeta0, steps=8, ax=None):
+    """Cobweb of the restricted Poincare map rho(zeta) = delta_zero^2 zeta - V_zero.
+
+    The map of the hybrid zero dynamics (Westervelt, Grizzle and Koditschek 2003),
+    with the diagonal, the fixed point zeta* and the iterates from ``zeta0``.
+
+    Parameters
+    ----------
+    zd : ZeroDynamics
+        The zero dynamics (:func:`~biped_course.control.hzd.zero_dynamics`).
+    zeta0 : float
+        The first pre-impact zeta = sigma^2 / 2 [(kg m^2/s)^2].
+    steps : int, optional
+        Iterates to draw.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into.
+    """
+    ax = ax if ax is not None else _fig(1, 1, figsize=(5, 4.5))[1]
+    zs = [float(zeta0)]
+    for _ in range(int(steps)):
+        zs.append(float(zd.rho(zs[-1])))
+    zs = np.array(zs)
+    star = zd.zeta_star
+    lo = min(zs.min(), star) * 0.8
+    hi = max(zs.max(), star) * 1.1
+    z = np.linspace(lo, hi, 2)
+    ax.plot(z, zd.rho(z), color="C0", lw=2,
+            label=rf"$\rho(\zeta) = {zd.delta_zero_sq:.4f}\,\zeta {-zd.V_zero:+.1f}$")
+    ax.plot(z, z, "k--", lw=1, label="diagonal")
+    x, y = [zs[0]], [zs[0]]
+    for a, b in zip(zs[:-1], zs[1:]):          # up to the map, across to the diagonal
+        x += [a, b]
+        y += [b, b]
+    ax.plot(x, y, color="C1", lw=1)
+    ax.plot(zs[:-1], zs[1:], "o", color="C1", ms=4, label="iterates")
+    ax.plot(star, star, "*", color="C3", ms=14, label=rf"fixed point $\zeta^*$ = {star:.1f}")
+    ax.set_xlabel(r"$\zeta^-_k$ [(kg m$^2$/s)$^2$]")
+    ax.set_ylabel(r"$\zeta^-_{k+1}$ [(kg m$^2$/s)$^2$]")
+    ax.set_title(rf"restricted Poincare map: slope $\delta_{{zero}}^2$ = {zd.delta_zero_sq:.4f}")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_aspect("equal")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def zero_dynamics_orbits(zd, zeta_minus, steps=6, walk=None, ax=None):
+    """The hybrid zero dynamics in the (theta, theta_dot) plane, step after step.
+
+    From the pre-impact ``zeta_minus`` the restricted map gives the next steps; each
+    step's orbit theta_dot(theta) on the zero-dynamics surface is drawn, the impacts
+    as dashed jumps from theta- back to theta+, and the periodic orbit in black.
+    With ``walk``, the phase variable and its rate of a full-order simulation are
+    drawn over it (they lie on the same curves when the constraints are hybrid
+    invariant).
+
+    Parameters
+    ----------
+    zd : ZeroDynamics
+        The zero dynamics (:func:`~biped_course.control.hzd.zero_dynamics`).
+    zeta_minus : float
+        Pre-impact zeta of the step before the first one drawn [(kg m^2/s)^2].
+    steps : int, optional
+        Steps to draw.
+    walk : WalkResult, optional
+        A simulated walk of the same constraints, to overlay.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        The axes drawn into (theta [rad], theta_dot [rad/s]).
+    """
+    ax = ax if ax is not None else _fig(1, 1, figsize=(6.5, 4.5))[1]
+    z = float(zeta_minus)
+    prev = None
+    for k in range(int(steps)):
+        o = zd.orbit(z)
+        ax.plot(o["theta"], o["theta_dot"], color="C0", lw=1.2,
+                label="zero dynamics, step by step" if k == 0 else None)
+        if prev is not None:
+            ax.plot([prev[0], o["theta"][0]], [prev[1], o["theta_dot"][0]], ":", color="C0",
+                    lw=1, label="impact" if k == 1 else None)
+        prev = (o["theta"][-1], o["theta_dot"][-1])
+        z = float(zd.rho(z))
+    star = zd.orbit()
+    ax.plot(star["theta"], star["theta_dot"], color="k", lw=2.2, label="periodic orbit")
+    ax.plot([star["theta"][-1], star["theta"][0]], [star["theta_dot"][-1], star["theta_dot"][0]],
+            "k--", lw=1.2, label="its impact")
+    if walk is not None:
+        out = walk.walker.outputs
+        th = walk.q @ out.c + out.theta0
+        thd = walk.dq @ out.c
+        every = max(1, len(th) // 400)
+        ax.plot(th[::every], thd[::every], ".", color="C1", ms=3,
+                label="full-order simulation (every %d ms)" % every)
+    ax.set_xlabel(r"phase variable $\theta$ [rad]")
+    ax.set_ylabel(r"$\dot\theta$ [rad/s]")
+    ax.set_title("hybrid zero dynamics: orbits converge to the periodic one")
+    ax.legend(fontsize=8, loc="best")
+    ax.grid(alpha=0.3)
+    return ax
+
+
+def jacobian_spectra(steps, jacobians, rank_tol=1e-7, ax=None):
+    """Singular values and eigenvalue magnitudes of finite-difference Jacobians.
+
+    One line per finite-difference step: what stays put as the step changes is a
+    property of the map, what moves is noise.  The dotted line is the rank cut of
+    :func:`~biped_course.sim.poincare.section_eigenvalues` (``rank_tol`` times the
+    largest singular value).
+
+    Parameters
+    ----------
+    steps : sequence of float
+        The relative finite-difference steps.
+    jacobians : sequence of ndarray, shape (n, n)
+        The Jacobians of the return map computed with them.
+    rank_tol : float, optional
+        The rank cut, relative to the largest singular value.
+    ax : pair of matplotlib.axes.Axes, optional
+        Axes for the singular values and the eigenvalues; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure.
+
+    Raises
+    ------
+    ValueError
+        If ``steps`` and ``jacobians`` differ in length.
+    """
+    if len(steps) != len(jacobians):
+        raise ValueError(f"{len(steps)} steps but {len(jacobians)} Jacobians")
+    if ax is None:
+        fig, ax = _fig(1, 2, figsize=(10, 3.8), sharey=True)
+    a_s, a_e = ax
+    smax = 0.0
+    for k, (eps, J) in enumerate(zip(steps, jacobians)):
+        sv = np.linalg.svd(J, compute_uv=False)
+        ev = np.sort(np.abs(np.linalg.eigvals(J)))[::-1]
+        i = np.arange(1, len(sv) + 1)
+        a_s.semilogy(i, sv, "o-", color=f"C{k}", ms=5, lw=1, label=f"step {eps:g}")
+        a_e.semilogy(i, ev, "o-", color=f"C{k}", ms=5, lw=1, label=f"step {eps:g}")
+        smax = max(smax, sv[0])
+    for a in (a_s, a_e):
+        a.axhline(rank_tol * smax, color="k", ls=":", lw=1.2, label="rank cut")
+        a.set_xlabel("index (largest first)")
+        a.grid(alpha=0.3, which="both")
+        a.legend(fontsize=8, loc="upper right")
+    a_s.set_ylabel("magnitude")
+    a_s.set_title("singular values of dP/dx")
+    a_e.set_title("|eigenvalues| of dP/dx")
+    fig = a_s.figure
+    fig.tight_layout()
+    return fig
+
+
+def torque_profiles(profiles, joint_names=None, axes=None):
+    """Motor torques along one step of the hybrid zero dynamics, gait against gait.
+
+    One panel per motor, torque against the normalized time t / T of the periodic
+    orbit, one line per gait (the output of
+    :func:`~biped_course.control.hzd.hzd_torques`).
+
+    Parameters
+    ----------
+    profiles : dict
+        Gait label -> ``hzd_torques(...)`` dict (with ``t``, ``period`` and ``u``).
+    joint_names : sequence of str, optional
+        Names of the motors' joints (``model.joint_names``); default u1, u2, ...
+    axes : sequence of matplotlib.axes.Axes, optional
+        One axes per motor; None makes a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (t / T on the x axes, torque [N m] on the y axes).
+
+    Raises
+    ------
+    ValueError
+        If ``profiles`` is empty or the gaits have different numbers of motors.
+    """
+    if not profiles:
+        raise ValueError("no torque profiles to draw")
+    counts = {np.asarray(pr["u"]).shape[1] for pr in profiles.values()}
+    if len(counts) != 1:
+        raise ValueError(f"the gaits have different numbers of motors: {sorted(counts)}")
+    m = counts.pop()
+    names = list(joint_names) if joint_names is not None else [f"u{i + 1}" for i in range(m)]
+    if axes is None:
+        fig, axes = _fig(1, m, figsize=(3.3 * m, 3.2), sharey=True)
+    axes = np.atleast_1d(axes)
+    for k, (label, pr) in enumerate(profiles.items()):
+        tau = np.asarray(pr["t"]) / pr["period"]
+        for i, ax in enumerate(axes):
+            ax.plot(tau, np.asarray(pr["u"])[:, i], color=f"C{k}", lw=1.6,
+                    label=f"{label} (peak {np.abs(pr['u']).max():.0f} N m)" if i == 0 else None)
+    for i, ax in enumerate(axes):
+        ax.axhline(0, color="k", lw=0.8)
+        ax.set_title(names[i], fontsize=9)
+        ax.set_xlabel("t / T (one step)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("torque [N m]")
+    axes[0].legend(fontsize=7, loc="best")
+    fig = axes[0].figure
+    fig.suptitle("motor torques along the periodic orbit of the zero dynamics", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 def save_walk(res, path, drop=20):
     """Write a walk as PNG (the strobe figure) or GIF (the animation).
 
