@@ -24,6 +24,7 @@ from biped_course.control import lqr
     lambda: ex.check_rk4_limit(0.02),
     lambda: ex.check_step_period(0.5),
     lambda: ex.check_stability([1.1, 0.2], True),
+    lambda: ex.check_stability([0.4 + 0.95j, 0.4 - 0.95j, 0.1], None),   # 7.1 left blank
     lambda: ex.check_compass_period(0.5),
     lambda: ex.check_total_mass(20),
     lambda: ex.check_knee_clearance(0.0),

@@ -552,13 +552,16 @@ def check_stability(eigenvalues, stable):
     eigenvalues : array_like of complex
         Eigenvalues of the return (Poincare) map.
     stable : bool
-        The student's verdict: True for stable.
+        The student's verdict: True for stable (None, the blank answer, or anything
+        that is not a yes/no is refused, so the cell does not pass untouched).
 
     Returns
     -------
     bool
         True if the answer is right, False otherwise (the verdict is also printed).
     """
+    if not isinstance(stable, (bool, np.bool_)):
+        return _report(False, f"answer True (stable) or False (unstable), got {stable!r}")
     ev = np.asarray(eigenvalues, complex)
     truth = bool(np.all(np.abs(ev) < 1))
     if bool(stable) == truth:
