@@ -160,3 +160,52 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+# -- chapter 5: the design and implement exercises ----------------------------------------
+def _di_lqr(q1, q2, r):
+    p12 = np.sqrt(q1 * r)
+    p22 = np.sqrt(r * (q2 + 2 * p12))
+    return np.array([p12, p22]) / r, np.array([[p12 * p22 / r, p12], [p12, p22]])
+
+
+def _di_lqr_negative_root(q1, q2, r):
+    p12 = -np.sqrt(q1 * r)                     # the other root of the (1,1) entry
+    p22 = np.sqrt(max(r * (q2 + 2 * p12), 0.0))
+    return np.array([p12, p22]) / r, np.array([[p12 * p22 / r, p12], [p12, p22]])
+
+
+def test_lqr_settling_accepts_a_design_in_the_window_and_refuses_the_thesis(capsys):
+    assert ex.check_lqr_settling([0.1, 2.0, 0.2, 3.5], [36.0, 34.0])
+    assert not ex.check_lqr_settling(lqr.THESIS_ZMAX, lqr.THESIS_VMAX)
+    assert "too slow" in capsys.readouterr().out
+    assert not ex.check_lqr_settling([0.1, 1, 0.2, 1], [100.0, 100.0])      # fast but too hard
+    assert "too much effort" in capsys.readouterr().out
+    assert not ex.check_lqr_settling([0.1, -1, 0.2, 1], [30.0, 30.0])
+    assert "positive" in capsys.readouterr().out
+    assert not ex.check_lqr_settling([0.1, 1, 0.2], [30.0, 30.0])
+    assert "shape" in capsys.readouterr().out
+
+
+def test_settling_time_of_a_critically_damped_block():
+    K = lqr.design([2, 2], lqr.THESIS_ZMAX, lqr.THESIS_VMAX).K
+    t, z, v = ex.closed_loop_response(K, [0.1, 0, 0, 0])
+    # (1 + w t) exp(-w t) = 0.02 at w t = 5.834
+    assert abs(ex.settling_time(t, z[:, 0]) - 5.834 / np.sqrt(200)) < 2e-3
+    assert abs(np.abs(v[:, 0]).max() - 20.0) < 1e-9
+
+
+def test_double_integrator_lqr_accepts_the_closed_form_and_names_slips(capsys):
+    assert ex.check_double_integrator_lqr(_di_lqr)
+    capsys.readouterr()
+    slips = {
+        "wrong sign": lambda a, b, c: (-_di_lqr(a, b, c)[0], _di_lqr(a, b, c)[1]),
+        "R^-1": lambda a, b, c: (_di_lqr(a, b, c)[0] * c, _di_lqr(a, b, c)[1]),
+        "positive definite": _di_lqr_negative_root,
+        "does not solve": lambda a, b, c: (_di_lqr(a, b, c)[0], 2 * _di_lqr(a, b, c)[1]),
+        "not implemented": lambda a, b, c: (_ for _ in ()).throw(NotImplementedError()),
+        "raised": lambda a, b, c: 1 / 0,
+    }
+    for hint, f in slips.items():
+        assert not ex.check_double_integrator_lqr(f), hint
+        assert hint in capsys.readouterr().out, hint
