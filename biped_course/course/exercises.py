@@ -729,6 +729,129 @@ def check_step_period(T, gait_name="walk3"):
                          "step time (result.step_times[-1])")
 
 
+# -- chapter 6: simulation (implement and design) ------------------------------------
+def _rk4_reference(f, t, x, dt):
+    """One classical RK4 step, written out here so the check does not trust the student."""
+    k1 = f(t, x)
+    k2 = f(t + dt / 2, x + dt / 2 * k1)
+    k3 = f(t + dt / 2, x + dt / 2 * k2)
+    k4 = f(t + dt, x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def check_rk4_step(func):
+    """Chapter 6: an implementation of one classical Runge-Kutta step.
+
+    Calls ``func(f, t, x, dt)`` on a forced, time-varying pendulum and compares the
+    result with the classical RK4 step; the feedback recognizes explicit Euler, the
+    midpoint rule, stages that forget to advance the time, and wrong weights.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(f, t, x, dt) -> x_next`` for dx/dt = f(t, x).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    def f(t, x):
+        return np.array([x[1], -9.81 * np.sin(x[0]) - 0.3 * x[1] + 2.0 * np.cos(3.0 * t)])
+
+    t, x, dt = 0.4, np.array([0.7, -0.2]), 0.05
+    try:
+        got = func(f, t, x.copy(), dt)
+    except NotImplementedError:
+        return _report(False, "the RK4 step is not implemented yet")
+    except Exception as e:       # the student's code: say what it raised
+        return _report(False, f"func(f, {t}, {x.tolist()}, {dt}) raised {type(e).__name__}: {e}")
+    got, bad = _array(got, (2,), "the new state")
+    if got is None:
+        return bad
+    ref = _rk4_reference(f, t, x, dt)
+    if np.allclose(got, ref, rtol=1e-12, atol=1e-14):
+        return _report(True, f"right: one RK4 step from t = {t} gives {np.round(got, 6).tolist()}")
+    k1 = f(t, x)
+    if np.allclose(got, x + dt * k1, rtol=1e-12):
+        return _report(False, "that is explicit Euler, x + dt f(t, x): add the stages k2, k3, k4")
+    if np.allclose(got, x + dt * f(t + dt / 2, x + dt / 2 * k1), rtol=1e-12):
+        return _report(False, "that is the midpoint rule (second order): RK4 has four stages")
+    frozen = _rk4_reference(lambda _t, y: f(t, y), t, x, dt)
+    if np.allclose(got, frozen, rtol=1e-12):
+        return _report(False, "the stages must be evaluated at t + dt/2, t + dt/2 and t + dt, "
+                              "not all at t: the forcing depends on time")
+    return _report(False, "not the classical step x + dt/6 (k1 + 2 k2 + 2 k3 + k4), with "
+                          "k2 = f(t + dt/2, x + dt/2 k1), k3 = f(t + dt/2, x + dt/2 k2), "
+                          "k4 = f(t + dt, x + dt k3)")
+
+
+TORSO_TARGET_SPEED = 0.9
+
+
+def torso_walk(torso, steps):
+    """Walk ``walk3`` with its torso lean changed, from the design's start.
+
+    Parameters
+    ----------
+    torso : float
+        Torso lean the virtual constraints hold [rad].
+    steps : int
+        The most steps to walk.
+
+    Returns
+    -------
+    WalkResult
+        The walk.
+    """
+    from ..gait.registry import build, spec
+    g = spec("walk3").gait(torso=float(torso))
+    return build(g).walk(steps, g["q0"], g["dq0"], progress=False)
+
+
+def check_torso_speed(torso, target=TORSO_TARGET_SPEED, steps=None):
+    """Chapter 6: a torso lean for ``walk3`` that walks at a target speed within 5 %.
+
+    Walks ``walk3`` with the lean changed (20 steps; 12 under ``bc.FAST``) and
+    compares the speed of the last step (its length over its duration) with the
+    target; the feedback says whether the robot fell and which way to lean.
+
+    Parameters
+    ----------
+    torso : float
+        The student's torso lean [rad], between 0 and 0.6.
+    target : float, optional
+        Target speed [m/s].
+    steps : int, optional
+        Steps to walk.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from .. import FAST
+    torso, bad = _scalar(torso, "torso")
+    if torso is None:
+        return bad
+    if not 0.0 <= torso <= 0.6:
+        return _report(False, f"torso = {torso} rad: choose a lean between 0 and 0.6 rad "
+                              "(is it in degrees?)")
+    steps = (12 if FAST else 20) if steps is None else int(steps)
+    r = torso_walk(torso, steps)
+    if r.n_steps < steps:
+        return _report(False, f"with torso = {torso} rad the walk stops after {r.n_steps} "
+                              f"steps ({r.stop_reason}); a lean too far back cannot walk")
+    v = float(r.step_lengths[-1] / r.step_times[-1])
+    err = v / target - 1
+    if abs(err) <= 0.05:
+        return _report(True, f"right: {v:.3f} m/s in step {steps}, {100 * err:+.1f} % off "
+                             f"{target} m/s")
+    way = "further forward (larger)" if v < target else "further back (smaller)"
+    return _report(False, f"the last step walks at {v:.3f} m/s, {100 * err:+.1f} % off {target} "
+                          f"m/s: lean the torso {way}")
+
+
 # -- chapter 7: Poincare ----------------------------------------------------------------
 def check_stability(eigenvalues, stable):
     """Chapter 7: is a gait with these return-map eigenvalues stable?
