@@ -129,6 +129,22 @@ def build_parser():
                         "from jupyter-server-mathjax)")
     s.add_argument("--quiet", action="store_true", help="no line per notebook")
     s.add_argument("--json", action="store_true")
+
+    r = sub.add_parser("release", help="write the student notebooks from the instructor's "
+                                       "sources in notebooks/solutions/")
+    r.add_argument("--check", action="store_true",
+                   help="write nothing; exit 1 when a student notebook is out of date")
+    r.add_argument("--source", help="the repository (default: the one the package was "
+                                    "loaded from)")
+
+    gr = sub.add_parser("grade", help="grade one filled-in notebook against its source")
+    gr.add_argument("notebook", help="the student's NN_name.ipynb")
+    gr.add_argument("--timeout", type=float, default=60.0,
+                    help="the longest one cell may run [s] (default 60)")
+    gr.add_argument("--full", action="store_true",
+                    help="run in full mode (default: the fast mode of the tests)")
+    gr.add_argument("--source", help="the repository holding the sources")
+    gr.add_argument("--json", action="store_true")
     return ap
 
 
@@ -296,7 +312,40 @@ def _site(args):
             print(f"warning: {w}")
 
 
+def _release(args):
+    """The ``release`` command: student notebooks from the sources (or a staleness check)."""
+    from .grading import release
+    paths = release(args.source, check=args.check)
+    if args.check:
+        for p in paths:
+            print(f"out of date: {p} (run: python -m biped_course release)")
+        return 1 if paths else 0
+    for p in paths:
+        print(p)
+    return 0
+
+
+def _grade(args):
+    """The ``grade`` command: one notebook's score per exercise; exit 0 whatever the score."""
+    from .grading import grade_notebook
+    if not np.isfinite(args.timeout) or args.timeout <= 0:
+        raise SystemExit2(f"--timeout {args.timeout:g}: must be a positive number of seconds")
+    out = grade_notebook(args.notebook, root=args.source, timeout=args.timeout,
+                         fast=not args.full)
+    if args.json:
+        print(to_json(out))
+    else:
+        for e in out["exercises"]:
+            print(f"{e['id']:>6}  {e['score']:g}/{e['max_score']:g}  {e['feedback']}")
+        print(f"score {out['score']:g}/{out['max_score']:g}")
+    return 0
+
+
 def _run(args):
+    if args.command == "release":
+        return _release(args)
+    if args.command == "grade":
+        return _grade(args)
     if args.command == "generate":
         from .model.symbolic import derive
         _writable_folder(args.out)

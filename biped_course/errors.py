@@ -94,6 +94,14 @@ class SiteError(BipedCourseError, RuntimeError):
     """
 
 
+class GradingError(BipedCourseError, ValueError):
+    """A notebook that cannot be released or graded.
+
+    Raised for a file that is not a readable notebook, or a notebook with no instructor
+    source of its name in ``notebooks/solutions/``.
+    """
+
+
 class CacheWarning(UserWarning):
     """A disk-cache entry was regenerated, or the cache moved to a temporary folder.
 
