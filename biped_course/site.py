@@ -1,9 +1,10 @@
 """The course as a static HTML site: ``python -m biped_course site --out DIR``.
 
-Every notebook of ``notebooks/`` (the chapters ``NN_*.ipynb`` in order, then the
-solutions of ``notebooks/solutions/``) is executed in a fresh kernel of its own by
-nbclient, the executor behind ``jupyter nbconvert --execute``, and exported by
-nbconvert's ``lab`` HTML template.  The pages need nothing but a browser:
+Every chapter of ``notebooks/`` (``NN_*.ipynb``, in order) is executed in a fresh kernel
+of its own by nbclient, the executor behind ``jupyter nbconvert --execute`` (the exercise
+cells, tagged ``skip-execution`` in the student notebooks, are shown unrun), and exported
+by nbconvert's ``lab`` HTML template.  The solutions of ``notebooks/solutions/`` follow,
+shown as written without running them and without the instructor's hidden tests.  The pages need nothing but a browser:
 
 - figures are embedded in the page as ``data:`` URIs, and animations
   (``FuncAnimation.to_jshtml``) carry their frames with them;
@@ -352,6 +353,35 @@ def execute_notebook(path, fast=False, timeout=600, allow_errors=False, name=Non
     return nb, time.perf_counter() - t0
 
 
+def solution_page(path):
+    """A solutions notebook as its page shows it: not executed, hidden tests left out.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook in ``notebooks/solutions/``.
+
+    Returns
+    -------
+    nbformat.NotebookNode
+        The notebook with nbgrader's hidden tests cleared, outputs cleared, and a first
+        cell saying that the page shows the code without running it.
+    """
+    import nbformat
+    nb = nbformat.read(str(path), as_version=4)
+    try:
+        from nbgrader.preprocessors import ClearHiddenTests, ClearOutput
+    except ImportError:                         # pragma: no cover - nbgrader is a dependency
+        pass
+    else:
+        nb, _ = ClearHiddenTests().preprocess(nb, {})
+        nb, _ = ClearOutput().preprocess(nb, {})
+    nb.cells.insert(0, nbformat.v4.new_markdown_cell(
+        "*The solutions as the instructor wrote them, shown without running them (the "
+        "hidden grading tests are left out). Open the notebook in JupyterLab to run it.*"))
+    return nb
+
+
 def _execute_job(path, fast, timeout, allow_errors, name):
     """Worker of the process pool: the executed notebook as JSON text (picklable)."""
     import nbformat
@@ -606,9 +636,15 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
     say = progress or (lambda line: None)
 
     executed, seconds, failures = {}, {}, []
-    args = [(str(p.source), fast, timeout, allow_errors, names[p.href]) for p in pages]
+    # the solutions are shown as written, not run (the chapters run; their exercises'
+    # cells are the student's), with the instructor's hidden tests left out
+    for p in pages:
+        if p.kind == "solution":
+            executed[p.href], seconds[p.href] = solution_page(p.source), 0.0
+    run = [p for p in pages if p.kind != "solution"]
+    args = [(str(p.source), fast, timeout, allow_errors, names[p.href]) for p in run]
     if int(jobs) == 1:
-        for p, a in zip(pages, args):
+        for p, a in zip(run, args):
             try:
                 nb, s = execute_notebook(*a)
             except SiteError as exc:
@@ -622,7 +658,7 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
         from concurrent.futures import ProcessPoolExecutor, as_completed
         ctx = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx) as pool:
-            futures = {pool.submit(_execute_job, *a): p for p, a in zip(pages, args)}
+            futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
             for fut in as_completed(futures):
                 p = futures[fut]
                 try:
@@ -682,8 +718,8 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
 def _solutions_index(pages):
     items = "\n".join(f"<li><a href='{html.escape(posixpath.basename(p.href))}'>"
                       f"{html.escape(p.title)}</a></li>" for p in pages if p.kind == "solution")
-    body = ("<h1>Solutions</h1>\n<p>Worked solutions of the exercises, executed like the "
-            "chapters.</p>\n<ul>\n" + items + "\n</ul>")
+    body = ("<h1>Solutions</h1>\n<p>Worked solutions of the exercises with their "
+            "explanations, shown as written (not run).</p>\n<ul>\n" + items + "\n</ul>")
     return _shell("Solutions", body, _bar(pages, None, "solutions/index.html"))
 
 
