@@ -209,3 +209,41 @@ def test_double_integrator_lqr_accepts_the_closed_form_and_names_slips(capsys):
     for hint, f in slips.items():
         assert not ex.check_double_integrator_lqr(f), hint
         assert hint in capsys.readouterr().out, hint
+
+
+# -- chapter 6: the implement and design exercises ----------------------------------------
+def test_rk4_step_check_accepts_rk4_and_names_the_usual_slips(capsys):
+    from biped_course.sim.hybrid import rk4_step
+    assert ex.check_rk4_step(rk4_step)
+    capsys.readouterr()
+
+    def frozen_time(f, t, x, dt):
+        return rk4_step(lambda _t, y: f(t, y), t, x, dt)
+
+    def equal_weights(f, t, x, dt):
+        k1 = f(t, x); k2 = f(t + dt / 2, x + dt / 2 * k1)
+        k3 = f(t + dt / 2, x + dt / 2 * k2); k4 = f(t + dt, x + dt * k3)
+        return x + dt / 4 * (k1 + k2 + k3 + k4)
+
+    slips = {"explicit Euler": lambda f, t, x, dt: x + dt * f(t, x),
+             "midpoint": lambda f, t, x, dt: x + dt * f(t + dt / 2, x + dt / 2 * f(t, x)),
+             "t + dt/2": frozen_time,
+             "k1 + 2 k2": equal_weights,
+             "not implemented": lambda f, t, x, dt: (_ for _ in ()).throw(NotImplementedError()),
+             "shape": lambda f, t, x, dt: np.zeros(3)}
+    for hint, func in slips.items():
+        assert not ex.check_rk4_step(func), hint
+        assert hint in capsys.readouterr().out, hint
+
+
+def test_torso_speed_check_tells_the_way_to_lean(capsys):
+    assert ex.check_torso_speed(0.29, steps=12)
+    capsys.readouterr()
+    assert not ex.check_torso_speed(0.2, steps=12)
+    assert "further forward" in capsys.readouterr().out
+    assert not ex.check_torso_speed(0.45, steps=12)
+    assert "further back" in capsys.readouterr().out
+    assert not ex.check_torso_speed(17.0)
+    assert "degrees" in capsys.readouterr().out
+    assert not ex.check_torso_speed("lean")
+    assert "number" in capsys.readouterr().out

@@ -830,7 +830,8 @@ def check_torso_speed(torso, target=TORSO_TARGET_SPEED, steps=None):
     bool
         True if the answer is right, False otherwise (the verdict is also printed).
     """
-    from .. import FAST
+    import os
+    FAST = os.environ.get("BIPED_COURSE_FAST") == "1"      # bc.FAST, read without importing upwards
     torso, bad = _scalar(torso, "torso")
     if torso is None:
         return bad
