@@ -160,3 +160,75 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+# -- chapter 10: the exercises of the nbgrader source -----------------------------------
+def _reaction_momentum(model, q, dq, ddq):
+    """A right answer to 10.1: the second difference of the centres of mass."""
+    h = 1e-4
+    com = lambda t: model.com(q + t * dq + 0.5 * t * t * ddq)      # noqa: E731
+    W = np.array([0.0, model.total_mass * model.params["g"]])
+    return model.masses @ ((com(h) - 2 * com(0.0) + com(-h)) / h ** 2) + W
+
+
+def test_chapter_10_ground_reaction_function(capsys):
+    from biped_course.model.forces import ground_reaction
+    assert ex.check_ground_reaction_function(_reaction_momentum)
+    m, q, dq, u = ex.reaction_case()
+    rng = np.random.default_rng(3)
+    more = [(m, q + rng.uniform(-0.2, 0.2, 5), rng.uniform(-1, 1, 5), rng.uniform(-5, 5, 5))]
+    assert ex.check_ground_reaction_function(_reaction_momentum, states=more)
+    capsys.readouterr()
+    W = lambda mod: np.array([0.0, mod.total_mass * mod.params["g"]])     # noqa: E731
+    wrong = [
+        (lambda mod, *s: _reaction_momentum(mod, *s) - W(mod), "carries the weight"),
+        (lambda mod, *s: -_reaction_momentum(mod, *s), "sign"),
+        (lambda mod, *s: W(mod), "weight alone"),
+        (lambda mod, q, dq, ddq: (ground_reaction(mod, q, dq, ddq) - W(mod)) / mod.total_mass
+         + W(mod), "own mass"),
+        (lambda mod, q, dq, ddq: _reaction_momentum(mod, q, dq, 0 * ddq), "not right"),
+        (lambda *a: None, "shape"),
+        (lambda *a: 1 / 0, "ZeroDivisionError"),
+        ("F", "must be a function"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_ground_reaction_function(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def _contact_ok(f, mu):
+    def cone(F):
+        F = np.asarray(F, float).reshape(-1, 2)
+        return bool(np.all((F[:, 1] > 0) & (np.abs(F[:, 0]) <= mu * F[:, 1])))
+    return cone(f["F"]) and cone(f["impulses"]) and bool(np.all(f["liftoff"] > 0))
+
+
+def test_chapter_10_contact_verdict(capsys):
+    assert ex.check_contact_verdict(_contact_ok)
+    for desc, f, mu, verdict in ex.contact_cases():
+        assert ex.contact_ok_reference(f, mu) is verdict, desc
+    capsys.readouterr()
+    ratio_only = lambda f, mu: bool(np.all(np.abs(f["F"][:, 0] / f["F"][:, 1]) <= mu)    # noqa
+                                    and np.all(np.abs(f["impulses"][:, 0] / f["impulses"][:, 1])
+                                               <= mu) and np.all(f["liftoff"] > 0))
+    no_abs = lambda f, mu: bool(np.all(f["F"][:, 0] <= mu * f["F"][:, 1])       # noqa: E731
+                                and np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0))
+    no_impulse = lambda f, mu: bool(np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0)  # noqa
+                                    and np.all(np.abs(f["F"][:, 0]) <= mu * f["F"][:, 1]))
+    for fn, hint in ((ratio_only, "pulls"), (no_abs, "backward"), (no_impulse, "impulse"),
+                     (lambda f, mu: True, "slides"), (lambda f, mu: "yes", "True or False")):
+        assert ex.check_contact_verdict(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def test_chapter_10_friction_design(capsys):
+    f = ex.walk_forces_of(ex.FRICTION_GAIT, ex.FRICTION_STEPS)
+    need = f["mu_needed"]
+    assert ex.check_friction_design(need + 1e-4, _contact_ok)
+    capsys.readouterr()
+    for mu, hint in ((need - 1e-3, "look higher"), (need + 0.01, "look lower"),
+                     (0.45, "look higher"), (0.0, "look higher"), ("wet", "number")):
+        assert ex.check_friction_design(mu) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_friction_design(need + 1e-4, lambda f, mu: False) is False
+    assert "your contact_ok" in capsys.readouterr().out

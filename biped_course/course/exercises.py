@@ -865,6 +865,248 @@ def check_needed_friction(mu, gait_name="rabbit5_v100", steps=6):
                           "of the swing phases and of the impacts (analysis.walk_forces)")
 
 
+#: exercise 10.3's gait and walk: an optimized gait the chapter does not walk
+FRICTION_GAIT, FRICTION_STEPS = "rabbit5_v100", 4
+
+_WALK_FORCES = {}
+
+
+def walk_forces_of(gait_name, steps):
+    """The contact forces of a registered gait's walk, walked once and kept.
+
+    Parameters
+    ----------
+    gait_name : str
+        The registered gait.
+    steps : int
+        Number of steps to walk.
+
+    Returns
+    -------
+    dict
+        What :func:`biped_course.sim.analysis.walk_forces` returns for the walk.
+    """
+    key = (gait_name, int(steps))
+    if key not in _WALK_FORCES:
+        from ..gait import walk
+        from ..sim.analysis import walk_forces
+        _WALK_FORCES[key] = walk_forces(walk(gait_name, int(steps), progress=False))
+    return _WALK_FORCES[key]
+
+
+def _call(fn, name, *args):
+    """(result, None), or (None, False) after reporting what the student's function raised."""
+    if not callable(fn):
+        return None, _report(False, f"{name} must be a function, got {fn!r}")
+    try:
+        return fn(*args), None
+    except NotImplementedError:
+        return None, _report(False, f"{name} is not implemented yet")
+    except Exception as e:                  # noqa: BLE001 -- the student's code, any error
+        return None, _report(False, f"{name} raised {type(e).__name__}: {e}")
+
+
+def check_ground_reaction_function(ground_reaction_fn, states=None):
+    """Chapter 10: a function for the ground's force on the stance foot, F = m a_com + [0, m g].
+
+    Calls ``ground_reaction_fn(model, q, dq, ddq)`` on :func:`reaction_case` (and on
+    ``states``, if given) and compares with the extended model's pin force
+    (:func:`biped_course.model.forces.ground_reaction`) to within 0.02 N; the
+    feedback recognizes a force without the weight, with the wrong sign, the weight
+    alone, or a centre of mass without the link masses.
+
+    Parameters
+    ----------
+    ground_reaction_fn : callable
+        The student's function ``(model, q, dq, ddq) -> [F_x, F_y]`` [N].
+    states : list of tuple, optional
+        More ``(model, q, dq, ddq)`` cases to try.
+
+    Returns
+    -------
+    bool
+        True if the function is right on every case, False otherwise (the verdict is
+        also printed).
+    """
+    from ..model.forces import ground_reaction
+    m, q, dq, u = reaction_case()
+    cases = [(m, q, dq, m.accel(q, dq, u))] + list(states or [])
+    for k, (mod, qk, dqk, ddqk) in enumerate(cases):
+        F, bad = _call(ground_reaction_fn, "ground_reaction", mod, np.array(qk, float),
+                       np.array(dqk, float), np.array(ddqk, float))
+        if bad is not None:
+            return bad
+        F, bad = _array(F, (2,), "F")
+        if F is None:
+            return bad
+        ref = ground_reaction(mod, qk, dqk, ddqk)
+        W = np.array([0.0, mod.total_mass * mod.params["g"]])
+        close = lambda a: np.abs(F - a).max() < 2e-2       # noqa: E731
+        where = "the exercise's case" if k == 0 else f"case {k}"
+        if close(ref):
+            continue
+        if close(ref - W):
+            return _report(False, f"{where}: that is m a_com alone: the ground also carries "
+                                  "the weight, F = m a_com + [0, m g]")
+        if close(-ref):
+            return _report(False, f"{where}: the sign: F is the force of the ground on the "
+                                  "foot (F_y > 0 pushes up)")
+        if close(W):
+            return _report(False, f"{where}: that is the weight alone: add the rate of "
+                                  "change of the momentum, sum_i m_i a_ci")
+        if close((ref - W) / mod.total_mass * len(mod.masses) + W) or \
+                close((ref - W) / mod.total_mass + W):
+            return _report(False, f"{where}: weight each link's acceleration by its own "
+                                  "mass, sum_i m_i a_ci (model.masses)")
+        return _report(False, f"{where}: F = {np.round(F, 3)} N is not right: "
+                              "F = sum_i m_i a_ci + [0, m g], a_ci the second time "
+                              "derivative of model.com along q + t dq + t^2/2 ddq")
+    return _report(True, f"right on {len(cases)} state(s): F = sum_i m_i a_ci + [0, m g]")
+
+
+def contact_ok_reference(f, mu):
+    """Whether a walk keeps its contact with the floor: the verdict of exercise 10.2.
+
+    The ground pushes (F_y > 0) and the force lies in the friction cone,
+    |F_x| <= mu F_y (2.64), at every sample and for every impact impulse, and the
+    trailing foot lifts off (a positive upward velocity) after every impact.
+
+    Parameters
+    ----------
+    f : dict
+        What :func:`biped_course.sim.analysis.walk_forces` returns (``F``,
+        ``impulses``, ``liftoff``).
+    mu : float
+        The friction coefficient.
+
+    Returns
+    -------
+    bool
+        True if every contact condition holds.
+    """
+    def cone(F):
+        F = np.atleast_2d(np.asarray(F, float)).reshape(-1, 2)
+        return bool(np.all((F[:, 1] > 0) & (np.abs(F[:, 0]) <= mu * F[:, 1])))
+    return cone(f["F"]) and cone(f["impulses"]) and bool(np.all(np.asarray(f["liftoff"]) > 0))
+
+
+def contact_cases():
+    """Small made-up walks for exercise 10.2, each with the verdict the cone gives.
+
+    Returns
+    -------
+    list of tuple
+        ``(description, forces, mu, verdict)``; ``forces`` has the keys ``F``
+        (N, 2), ``impulses`` (k, 2) and ``liftoff`` (k,) of
+        :func:`biped_course.sim.analysis.walk_forces`.
+    """
+    good_F = np.array([[10.0, 300.0], [-50.0, 250.0], [80.0, 320.0]])
+    good_I = np.array([[-6.0, 15.0], [-7.0, 16.0]])
+    lift = np.array([0.4, 0.5])
+    def f(F=good_F, imp=good_I, lo=lift):        # noqa: E306
+        return {"F": np.array(F, float), "impulses": np.array(imp, float),
+                "liftoff": np.array(lo, float)}
+    return [
+        ("a walk inside the cone", f(), 0.6, True),
+        ("a sample that slides forward, |F_x| > mu F_y", f(F=[[10, 300], [200, 250]]), 0.6,
+         False),
+        ("a sample that slides backward, F_x < -mu F_y", f(F=[[10, 300], [-200, 250]]), 0.6,
+         False),
+        ("a pin that pulls, F_y < 0, with a small F_x", f(F=[[10, 300], [1.0, -20]]), 0.6,
+         False),
+        ("an impact impulse outside the cone", f(imp=[[-6, 15], [-12, 16]]), 0.6, False),
+        ("an impulse that pulls", f(imp=[[-6, 15], [0.5, -1]]), 0.6, False),
+        ("a trailing foot that does not lift off", f(lo=[0.4, -0.1]), 0.6, False),
+        ("the same walk on a floor of mu = 0.2", f(), 0.2, False),
+    ]
+
+
+def check_contact_verdict(contact_ok, cases=None):
+    """Chapter 10: a verdict on a walk's contact, the friction cone and lift-off.
+
+    Calls ``contact_ok(forces, mu)`` on small made-up walks (:func:`contact_cases`)
+    and on the contact forces of a real walk at two friction coefficients, and
+    compares with :func:`contact_ok_reference`; the feedback names the first case the
+    verdict gets wrong.
+
+    Parameters
+    ----------
+    contact_ok : callable
+        The student's function ``(forces, mu) -> bool``.
+    cases : list of tuple, optional
+        Other ``(description, forces, mu)`` cases to try instead.
+
+    Returns
+    -------
+    bool
+        True if every verdict is right, False otherwise (the verdict is also printed).
+    """
+    if cases is None:
+        real = walk_forces_of("rabbit5", 2)
+        cases = [c[:3] for c in contact_cases()]
+        cases += [("rabbit5's walk on mu = 1", real, 1.0), ("rabbit5's walk on mu = 0.3",
+                                                             real, 0.3)]
+    for what, f, mu in cases:
+        v, bad = _call(contact_ok, "contact_ok", f, mu)
+        if bad is not None:
+            return bad
+        if not isinstance(v, (bool, np.bool_)):
+            return _report(False, f"contact_ok must return True or False, got {v!r}")
+        ref = contact_ok_reference(f, mu)
+        if bool(v) != ref:
+            return _report(False, f"{what}: the verdict is {bool(v)}, it should be {ref}")
+    return _report(True, f"right on {len(cases)} walks")
+
+
+def check_friction_design(mu_min, contact_ok=None, gait_name=None, steps=None, tol=2e-3):
+    """Chapter 10: the smallest friction coefficient on which a gait keeps its contact.
+
+    The contact conditions (:func:`contact_ok_reference`) must hold on ``mu_min`` and
+    fail on ``mu_min - tol``.  The feedback says whether to look higher or lower, and
+    whether the student's own ``contact_ok`` disagrees at the answer.
+
+    Parameters
+    ----------
+    mu_min : float
+        The student's friction coefficient (dimensionless).
+    contact_ok : callable, optional
+        The student's verdict of exercise 10.2, to compare.
+    gait_name : str, optional
+        The registered gait; default :data:`FRICTION_GAIT`.
+    steps : int, optional
+        Steps of its walk; default :data:`FRICTION_STEPS`.
+    tol : float, optional
+        How close to the smallest coefficient the answer must be.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    gait_name = gait_name or FRICTION_GAIT
+    steps = steps or FRICTION_STEPS
+    v, bad = _scalar(mu_min, "mu_min")
+    if v is None:
+        return bad
+    if v <= tol:
+        return _report(False, f"mu_min = {v:g}: a floor without friction holds no walk, "
+                              "look higher")
+    f = walk_forces_of(gait_name, steps)
+    if not contact_ok_reference(f, v):
+        return _report(False, f"on mu = {v:g} {gait_name} slips or loses contact: look higher")
+    if contact_ok_reference(f, v - tol):
+        return _report(False, f"{gait_name} still holds on mu = {v - tol:g}: look lower")
+    if contact_ok is not None:
+        mine, bad = _call(contact_ok, "contact_ok", f, v)
+        if bad is not None:
+            return bad
+        if not mine:
+            return _report(False, f"your contact_ok says {gait_name} fails on mu = {v:g}, "
+                                  "but it holds: check exercise 10.2")
+    return _report(True, f"right: {gait_name} holds on mu = {v:.3f} and slips on "
+                         f"mu = {v - tol:.3f}")
+
+
 # -- chapter 11: dashboard ------------------------------------------------------------------
 #: exercise 11.1 opens the dashboard on this design: walk3 with its torso leaning 0.05 rad
 #: (instead of 0.2) falls in its third step
