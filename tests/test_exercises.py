@@ -232,3 +232,69 @@ def test_chapter_10_friction_design(capsys):
         assert hint in capsys.readouterr().out
     assert ex.check_friction_design(need + 1e-4, lambda f, mu: False) is False
     assert "your contact_ok" in capsys.readouterr().out
+
+
+# -- chapter 9: the exercises of the nbgrader source ------------------------------------
+def _mass_and_cog(params, q):
+    import biped_course as bc
+    m = np.array([params[f"m{i}"] for i in range(1, 6)], float)
+    return m.sum(), m @ bc.numeric_model(5, params).com(q) / m.sum()
+
+
+def test_chapter_9_mass_and_cog(capsys):
+    import biped_course as bc
+    base = bc.preset("rabbit")["params"]
+    other = dict(base, m5=20.0, l2=0.5, c2=0.2)
+    q = np.array(bc.preset("rabbit")["q0"], float) + 0.1
+    assert ex.check_mass_and_cog(_mass_and_cog, cases=[(other, q)])
+    capsys.readouterr()
+    rabbit_only = lambda p, q: _mass_and_cog(base, q)                       # noqa: E731
+    wrong = [
+        (lambda p, q: (_mass_and_cog(p, q)[0] - p["m5"], _mass_and_cog(p, q)[1]), "weigh"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       _mass_and_cog(p, q)[0] * _mass_and_cog(p, q)[1]), "divide"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       bc.numeric_model(5, p).com(q).mean(axis=0)), "mean of the links"),
+        (lambda p, q: 32.0, "two things"),
+        (lambda p, q: (32.0, [0.0, 0.0]), "not right"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_mass_and_cog(fn) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_mass_and_cog(rabbit_only, cases=[(other, q)]) is False
+    assert "case 1" in capsys.readouterr().out
+
+
+def test_chapter_9_knee_design(capsys):
+    from biped_course.errors import DesignError
+    lo, hi = 0.2, 0.9
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if ex.mid_swing_clearance(mid) >= ex.KNEE_CLEARANCE else (mid, hi)
+    assert 0.5 < hi < 0.65
+    assert ex.check_knee_design(hi)
+    capsys.readouterr()
+    for k, hint in ((hi - 0.005, "bend more"), (hi + 0.05, "lower"), (0.32, "bend more"),
+                    (0.0, "look between"), (3.0, "look between"), ("bent", "number")):
+        assert ex.check_knee_design(k) is False
+        assert hint in capsys.readouterr().out
+    with pytest.raises(DesignError, match="knee_peak"):
+        ex.knee_outputs(-0.1)
+
+
+def test_chapter_9_torque_limit(capsys):
+    from biped_course import gait
+    w = gait.build(ex.TORQUE_GAIT)
+    walks = lambda U: w.with_(u_max=U).walk(ex.TORQUE_STEPS, w.gait["q0"],          # noqa
+                                            w.gait["dq0"]).n_steps == ex.TORQUE_STEPS
+    lo, hi = 5.0, 200.0
+    while hi - lo > 0.25:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if walks(mid) else (mid, hi)
+    assert ex.check_rabbit_torque_limit(hi)
+    capsys.readouterr()
+    for u, hint in ((lo - 0.5, "raise the limit"), (hi + 3.0, "lower"),
+                    (gait.peak_torque(w.walk(ex.TORQUE_STEPS, w.gait["q0"], w.gait["dq0"])),
+                     "lower")):
+        assert ex.check_rabbit_torque_limit(u) is False
+        assert hint in capsys.readouterr().out
