@@ -17,8 +17,9 @@ from biped_course.control import lqr
     lambda: ex.check_property_of_C("C symmetric"),
     lambda: ex.check_post_impact_velocity([0, 0, 0]),
     lambda: ex.check_friction(0.1),
-    lambda: ex.check_relative_degree(2),
-    lambda: ex.check_decoupling_matrix(np.eye(2)),
+    lambda: ex.check_lie_derivative(None),
+    lambda: ex.check_relative_degree_fn(lambda h, f, g, x: 2),
+    lambda: ex.check_io_law(lambda model, out, q, dq, v: np.zeros(out.m)),
     lambda: ex.check_lqr_gain(np.zeros((2, 4)), [0.1, 1, 0.1, 1], [20, 20]),
     lambda: ex.check_poles([-1, -2, -3, -4], lqr.THESIS_K),
     lambda: ex.check_rk4_limit(0.02),
@@ -57,7 +58,6 @@ def test_right_answers_pass():
     m, q, dq = ex.impact_case()
     assert ex.check_post_impact_velocity(m.impact(q, dq).dq)
     assert ex.check_friction(m.impact(q, dq).friction_ratio)
-    assert ex.check_relative_degree(3)
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
@@ -160,3 +160,50 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+def _lie(h, f, x):
+    import sympy as sp
+    return sum(sp.diff(h, xi) * fi for xi, fi in zip(x, f))
+
+
+def _rd(h, f, g, x, simplify=True, start=1):
+    import sympy as sp
+    Lk = h
+    for k in range(1, len(x) + 1):
+        e = _lie(Lk, g, x)
+        if (sp.simplify(e) if simplify else e) != 0:
+            return k - 1 + start
+        Lk = _lie(Lk, f, x)
+    return None
+
+
+def _law(model, out, q, dq, v, curvature=True, sign=-1):
+    _, _, H, curv = out.evaluate(q, dq)
+    X = np.linalg.solve(model.D(q), np.column_stack([model.B, model.h(q, dq)]))
+    Lf2 = (curv if curvature else 0) - H @ X[:, -1]
+    return np.linalg.solve(H @ X[:, :-1], v + sign * Lf2)
+
+
+def test_chapter_4_checks(capsys):
+    """Chapter 4: the right Lie derivative, relative degree and law pass (also on the
+    hidden cases); the usual slips are named."""
+    import sympy as sp
+    assert ex.check_lie_derivative(_lie)
+    assert not ex.check_lie_derivative(lambda h, f, x: sum(sp.diff(h, xi) for xi in x))
+    assert "without multiplying" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_lie_derivative(lambda h, f, x: sp.Matrix([h]).jacobian(x))
+    assert "matrix" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_relative_degree_fn(_rd)
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, simplify=False))
+    assert "simplify" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, start=0))
+    assert "off by -1" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_io_law(_law) and ex.check_io_law(_law, ex.io_cases("hidden"))
+    assert not ex.check_io_law(lambda *a: _law(*a, curvature=False))
+    assert "curvature" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda *a: _law(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda m, o, q, dq, v: np.linalg.solve(
+        o.H(q) @ np.linalg.solve(m.D(q), m.B), v))
+    assert "missing L_f^2 h" in capsys.readouterr().out.splitlines()[-1]
