@@ -15,7 +15,10 @@ from biped_course.control import lqr
     lambda: ex.check_D11_physical("J1 + m1*c1**2"),
     lambda: ex.check_D11_physical("not an expression ((("),
     lambda: ex.check_property_of_C("C symmetric"),
-    lambda: ex.check_post_impact_velocity([0, 0, 0]),
+    lambda: ex.check_impact_map(None),
+    lambda: ex.check_impact_map(lambda model, q, dq: (q, dq, np.zeros(2))),
+    lambda: ex.check_step_range([0.3, 1.5]),
+    lambda: ex.check_step_range("wide"),
     lambda: ex.check_friction(0.1),
     lambda: ex.check_lie_derivative(None),
     lambda: ex.check_relative_degree_fn(lambda h, f, g, x: 2),
@@ -50,13 +53,14 @@ def test_hints_name_the_mistake(capsys):
     ex.check_shape_to_relative(q, [-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, q4, q2 - np.pi])
     assert "errata 8" in capsys.readouterr().out
     m, qq, dq = ex.impact_case()
-    ex.check_post_impact_velocity(m.impact(qq, dq).dq_extended[:3])
+    ex.check_impact_map(lambda model, q, dq: (model.Q @ q + model.Pi,
+                                              model.impact(q, dq).dq_extended[:len(q)],
+                                              model.impact(q, dq).F))
     assert "relabelling" in capsys.readouterr().out
 
 
 def test_right_answers_pass():
     m, q, dq = ex.impact_case()
-    assert ex.check_post_impact_velocity(m.impact(q, dq).dq)
     assert ex.check_friction(m.impact(q, dq).friction_ratio)
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
@@ -122,7 +126,7 @@ def test_friction_check_accepts_the_precision_exercise_3_2_asks_for():
     nb = json.loads((Path(__file__).resolve().parent.parent / "notebooks"
                      / "03_impact.ipynb").read_text())
     text = {c["id"]: "".join(c["source"]) for c in nb["cells"]}
-    assert "0.1 %" in text["cell-16"] and "four significant digits" in text["cell-16"]
+    assert "0.1 %" in text["cell-14"] and "four significant digits" in text["cell-14"]
     code = "\n".join(t for c, t in zip(nb["cells"], text.values()) if c["cell_type"] == "code")
     assert "res.friction_ratio" not in code      # the case's ratio is the exercise's answer
 def test_chapter_10_checks(capsys):
@@ -207,3 +211,33 @@ def test_chapter_4_checks(capsys):
     assert not ex.check_io_law(lambda m, o, q, dq, v: np.linalg.solve(
         o.H(q) @ np.linalg.solve(m.D(q), m.B), v))
     assert "missing L_f^2 h" in capsys.readouterr().out.splitlines()[-1]
+
+
+def _impact(model, q, dq, sign=-1, relabel=True):
+    n = len(q)
+    De, E = model.Di(q), model.J_end(q)
+    sol = np.linalg.solve(np.block([[De, sign * E.T], [E, np.zeros((2, 2))]]),
+                          np.r_[De @ np.r_[dq, 0, 0], 0, 0])
+    Q = model.Q if relabel else np.eye(n)
+    return Q @ q + (model.Pi if relabel else 0), Q @ sol[:n], sol[n + 2:]
+
+
+def test_chapter_3_checks(capsys):
+    """Chapter 3: the right impact map and step range pass (the map also on the hidden
+    cases); the usual slips are named."""
+    assert ex.check_impact_map(_impact) and ex.check_impact_map(_impact, ex.impact_cases("hidden"))
+    assert not ex.check_impact_map(lambda *a: _impact(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_impact_map(lambda *a: _impact(*a, relabel=False))
+    assert "old pose" in capsys.readouterr().out.splitlines()[-1]
+    lo, hi = ex._feasible_step_range()
+    assert 0.07 < lo < 0.08 and 0.94 < hi < 0.96
+    assert ex.check_step_range((lo + 1e-3, hi - 1e-3))
+    assert not ex.check_step_range((lo - 0.01, hi - 0.01))
+    assert "friction" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((lo + 0.01, hi + 0.01))
+    assert "into the ground" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((0.3, 0.6))
+    assert "widen" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range(np.arcsin(np.array([lo, hi]) / 2))
+    assert "half angles" in capsys.readouterr().out.splitlines()[-1]
