@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import DesignError
+
 OK, NO = "\u2714", "\u2718"
 
 
@@ -294,37 +296,6 @@ def impact_case():
     return m, q, dq
 
 
-def check_post_impact_velocity(dq_plus):
-    """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case.
-
-    Accepts three velocities and compares them with the model's impact map of
-    :func:`impact_case`; the feedback recognizes the answer before the relabelling
-    (2.72) or the relabelling alone, and recalls the linear system of (2.66).
-
-    Parameters
-    ----------
-    dq_plus : array_like, shape (3,)
-        The student's post-impact velocities [rad/s].
-
-    Returns
-    -------
-    bool
-        True if the answer is right, False otherwise (the verdict is also printed).
-    """
-    m, q, dq = impact_case()
-    dq_plus, bad = _array(dq_plus, (3,), "dq_plus")
-    if dq_plus is None:
-        return bad
-    r = m.impact(q, dq)
-    if np.allclose(dq_plus, r.dq, atol=1e-6):
-        return _report(True, "right: one linear solve of (2.66), then the relabelling (2.72)")
-    if np.allclose(dq_plus, r.dq_extended[:3], atol=1e-6):
-        return _report(False, "that is dq_I+ before the relabelling: apply Q (2.72)")
-    if np.allclose(dq_plus, m.Q @ dq, atol=1e-6):
-        return _report(False, "that is only the relabelling: the impact changes the velocities")
-    return _report(False, "not right: solve [[D_I, -J'], [J, 0]] [dq_I+; F] = [D_I dq_I-; 0]")
-
-
 #: relative tolerance of :func:`check_friction` (exercise 3.2 asks for four significant digits)
 FRICTION_RTOL = 1e-3
 
@@ -356,71 +327,501 @@ def check_friction(mu):
                          "(give four significant digits: the check accepts 0.1 %)")
 
 
+def impact_cases(which="visible"):
+    """Pre-impact states for exercise 3.2: (model, q, dq) tuples.
+
+    Parameters
+    ----------
+    which : {"visible", "hidden"}
+        "visible": RABBIT (dof 5, ``rabbit`` constants) at three states, seed 3;
+        "hidden": RABBIT at other states (seed 2026) and the three-link biped of
+        :func:`impact_case` at other half angles.
+
+    Returns
+    -------
+    list of tuple
+        ``(model, q, dq)``: the model, the pre-impact pose [rad] (shape
+        coordinates, swing foot ahead) and velocities [rad/s].
+
+    Raises
+    ------
+    DesignError
+        For an unknown ``which``.
+    """
+    from ..gait import build
+    from ..gait.rabbit5 import pose
+    if which not in ("visible", "hidden"):
+        raise DesignError(f"impact_cases: which must be 'visible' or 'hidden', got {which!r}")
+    rng = np.random.default_rng(3 if which == "visible" else 2026)
+    m5 = build("rabbit5").model
+    cases = []
+    for _ in range(3 if which == "visible" else 4):
+        q = m5.Q @ pose(rng.uniform(0.15, 0.35), rng.uniform(0.0, 0.3)) + m5.Pi
+        q[[0, 3]] += rng.uniform(-0.1, 0.1, 2)               # knees slightly bent
+        cases.append((m5, q, rng.normal(size=5) + np.array([1.0, 0, 0, 0, 0])))
+    if which == "hidden":
+        m3, _, _ = impact_case()
+        for a in (0.15, 0.45):
+            q = np.array([np.pi + a - 0.1, np.pi - a - 0.1, 0.1])
+            cases.append((m3, q, rng.normal(size=3)))
+    return cases
+
+
+def check_impact_map(fn, cases=None):
+    """Chapter 3, exercise 3.2: a student's impact map (2.66)-(2.67) with the relabelling.
+
+    Calls ``fn(model, q, dq)`` at the states of :func:`impact_cases` and compares the
+    post-impact pose, velocities and impulse with ``model.impact``; the feedback
+    recognizes a missing relabelling (of q or of dq), the impulse with the wrong
+    sign, the old velocities only relabelled, and the extended velocities returned
+    whole.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(model, q, dq)`` returning ``(q_plus, dq_plus, F)``: the relabelled
+        post-impact pose [rad] and velocities [rad/s], shape (n,), and the
+        impulse [N s], shape (2,).
+    cases : list of tuple, optional
+        ``(model, q, dq)``; the visible cases of :func:`impact_cases` by default.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    cases = impact_cases("visible") if cases is None else cases
+    for model, q, dq in cases:
+        n = len(q)
+        where = f"dof {n}, q = {np.round(q, 3)}"
+        try:
+            out = fn(model, q.copy(), dq.copy())
+            q_plus, dq_plus, F = out
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except (TypeError, ValueError) as e:
+            return _report(False, f"return (q_plus, dq_plus, F), three arrays ({e})")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} ({where})")
+        q_plus, bad = _array(q_plus, (n,), "q_plus")
+        if q_plus is None:
+            return bad
+        F, bad = _array(F, (2,), "F")
+        if F is None:
+            return bad
+        dq_arr = np.asarray(dq_plus, dtype=float) if np.size(dq_plus) == n + 2 else dq_plus
+        if np.size(dq_arr) == n + 2:
+            return _report(False, f"dq_plus has n + 2 = {n + 2} entries: keep the n joint "
+                                  "rates of dq_e+ and relabel them")
+        dq_plus, bad = _array(dq_plus, (n,), "dq_plus")
+        if dq_plus is None:
+            return bad
+        r = model.impact(q, dq)
+        if np.allclose(F, -r.F, atol=1e-8) and not np.allclose(F, r.F, atol=1e-8):
+            return _report(False, f"F has the wrong sign ({where}): (2.66) has -E2' in the "
+                                  "top right block, so the ground pushes up, F_y > 0")
+        if not np.allclose(F, r.F, rtol=1e-8, atol=1e-8):
+            return _report(False, f"F = {np.round(F, 4)} N s, expected {np.round(r.F, 4)} "
+                                  f"({where}): solve [[D_e, -E2'], [E2, 0]] [dq_e+; F] = "
+                                  "[D_e [dq; 0; 0]; 0]")
+        if not _angles_equal(q_plus, r.q, 1e-8):
+            if _angles_equal(q_plus, q, 1e-8):
+                return _report(False, f"q_plus is the old pose: relabel it, Q q + Pi ({where})")
+            return _report(False, f"q_plus is not Q q + Pi ({where})")
+        if np.allclose(dq_plus, r.dq, atol=1e-8):
+            continue
+        if np.allclose(dq_plus, r.dq_extended[:n], atol=1e-8):
+            return _report(False, f"dq_plus is dq_e+ before the relabelling: apply Q (2.72) "
+                                  f"({where})")
+        if np.allclose(dq_plus, model.Q @ dq, atol=1e-8):
+            return _report(False, "that is only the relabelling of dq-: the impact changes "
+                                  "the velocities")
+        return _report(False, f"dq_plus = {np.round(dq_plus, 4)}, expected "
+                              f"{np.round(r.dq, 4)} ({where})")
+    return _report(True, f"right: q+, dq+ and F at all {len(cases)} states")
+
+
+#: the design case of exercise 3.3: torso lean [rad] and pre-impact rates [rad/s]
+STEP_DESIGN = {"lean": 0.2, "dq": (0.6, 1.0, -0.2), "mu": 0.6}
+
+
+def _step_impact(step_length, scale=1.0):
+    """Exercise 3.3: the impact of the three-link biped at one step length.
+
+    The robot of :func:`impact_case` lands with its torso leaning
+    ``STEP_DESIGN["lean"]`` forward and the pre-impact rates ``STEP_DESIGN["dq"]``
+    times ``scale``; its legs are spread so that the feet are ``step_length`` apart.
+
+    Parameters
+    ----------
+    step_length : float
+        Distance between the feet at the impact [m], 0 < step_length < 2 l.
+    scale : float, optional
+        Factor on the pre-impact rates (the speed at the impact).
+
+    Returns
+    -------
+    dict
+        ``friction`` (|F_x / F_y|), ``lift_off`` (the trailing foot's vertical
+        velocity after the impact [m/s]), ``Fy`` [N s] and ``feasible`` (F_y > 0,
+        friction below ``STEP_DESIGN["mu"]`` and lift_off > 0).
+
+    Raises
+    ------
+    DesignError
+        If the step length is not between 0 and twice the leg length.
+    """
+    m, _, _ = impact_case()
+    leg = m.params["l1"]
+    if not 0.0 < step_length < 2 * leg:
+        raise DesignError(f"step_length must lie in (0, {2 * leg}) m, got {step_length!r}")
+    a, lean = np.arcsin(step_length / (2 * leg)), STEP_DESIGN["lean"]
+    r = m.impact([np.pi + a - lean, np.pi - a - lean, lean], scale * np.asarray(STEP_DESIGN["dq"]))
+    fr, up = r.friction_ratio, r.dq_extended[-1]
+    return {"friction": fr, "lift_off": up, "Fy": r.F[1],
+            "feasible": bool(r.F[1] > 0 and fr < STEP_DESIGN["mu"] and up > 0)}
+
+
+def _feasible_step_range(points=400):
+    """Exercise 3.3's answer, by a grid and bisection: the feasible step lengths [m].
+
+    Parameters
+    ----------
+    points : int, optional
+        Grid points over (0, 2 l) before the bisection of each end.
+
+    Returns
+    -------
+    tuple of float
+        (L_min, L_max) [m], the ends of the interval of feasible step lengths.
+
+    Raises
+    ------
+    DesignError
+        If no step length is feasible.
+    """
+    Ls = np.linspace(0.01, 1.6, points)
+    ok = np.array([_step_impact(L)["feasible"] for L in Ls])
+    if not ok.any():
+        raise DesignError("no feasible step length for STEP_DESIGN")
+    i, j = np.flatnonzero(ok)[[0, -1]]
+
+    def edge(lo, hi):                  # lo feasible, hi not
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _step_impact(mid)["feasible"] else (lo, mid)
+        return lo
+    return edge(Ls[i], Ls[i - 1]) if i > 0 else Ls[0], edge(Ls[j], Ls[j + 1])
+
+
+def check_step_range(L_range, coverage=0.9):
+    """Chapter 3, exercise 3.3: a range of step lengths whose impacts are feasible.
+
+    Accepts (L_min, L_max) [m] and tests the impacts of ``_step_impact``
+    on 41 step lengths across it: every one must need friction below 0.6, push
+    up and lift the trailing foot off; the range must also cover ``coverage`` of
+    the whole feasible interval.  The feedback names the first failing step length
+    and which condition fails, or how much of the interval is missing.
+
+    Parameters
+    ----------
+    L_range : array_like, shape (2,)
+        The student's (L_min, L_max) [m].
+    coverage : float, optional
+        The fraction of the feasible interval's width the range must cover.
+
+    Returns
+    -------
+    bool
+        True if the range is right, False otherwise (the verdict is also printed).
+    """
+    L, bad = _array(L_range, (2,), "L_range")
+    if L is None:
+        return bad
+    lo, hi = L
+    if not 0 < lo < hi < 2.0:
+        return _report(False, f"give 0 < L_min < L_max < 2 m (twice the leg), got {list(L)}; "
+                              "step lengths are in metres, not half angles in radians")
+    a_lo, a_hi = _feasible_step_range()
+    if np.allclose([lo, hi], np.arcsin(np.array([a_lo, a_hi]) / 2), atol=0.02):
+        return _report(False, "those look like half angles between the legs [rad]: the "
+                              "exercise asks for the distance between the feet, 2 l sin(a) [m]")
+    for Lk in np.linspace(lo, hi, 41):
+        s = _step_impact(Lk)
+        if s["feasible"]:
+            continue
+        why = []
+        if s["friction"] >= STEP_DESIGN["mu"]:
+            why.append(f"needs friction {s['friction']:.3f} >= 0.6")
+        if s["lift_off"] <= 0:
+            why.append(f"pushes the trailing foot into the ground ({s['lift_off']:.3f} m/s)")
+        return _report(False, f"at L = {Lk:.3f} m the impact {' and '.join(why)}: shrink "
+                              "the range")
+    a, b = a_lo, a_hi
+    if hi - lo < coverage * (b - a):
+        return _report(False, f"every step in the range is feasible, but it covers only "
+                              f"{100 * (hi - lo) / (b - a):.0f} % of the feasible interval "
+                              f"(at least {100 * coverage:.0f} %): widen it at both ends")
+    return _report(True, f"right: feasible from {lo:.3f} m to {hi:.3f} m "
+                         f"({100 * (hi - lo) / (b - a):.0f} % of the interval)")
+
+
 # -- chapter 4: Lie derivatives ------------------------------------------------------
-def check_relative_degree(r):
-    """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1.
+def _lie_cases():
+    """The small systems of the visible checks 4.1 and 4.2: (h, f, g, x, r)."""
+    import sympy as sp
+    x1, x2, x3 = sp.symbols("x1:4")
+    th, w = sp.symbols("theta omega")
+    X3, X2 = sp.Matrix([x1, x2, x3]), sp.Matrix([th, w])
+    chain = sp.Matrix([x2, x3, 0]), sp.Matrix([0, 0, 1])
+    pend = sp.Matrix([w, -sp.sin(th)]), sp.Matrix([0, 1])
+    trig = sp.Matrix([x2, -x1]), sp.Matrix([sp.sin(x2)**2 + sp.cos(x2)**2 - 1, 1])
+    X12 = sp.Matrix([x1, x2])
+    return [(x1, *chain, X3, 3), (x2, *chain, X3, 2), (th, *pend, X2, 2),
+            (w, *pend, X2, 1), (sp.sin(th), *pend, X2, 2), (x1, *trig, X12, 2), (x1**2 + x2, *trig, X12, 1),
+            (x1, sp.Matrix([x1, 0]), sp.Matrix([0, 1]), X12, None)]
 
-    Accepts a whole number and compares it with 3; the feedback says whether it is
-    too small or too large and how to find it (differentiate y until u appears).
+
+def _as_scalar_expr(value, name):
+    """A sympy scalar from a scalar or a 1 x 1 matrix, or None after a message."""
+    import sympy as sp
+    if isinstance(value, sp.MatrixBase):
+        if value.shape != (1, 1):
+            _report(False, f"{name} returned a {value.shape[0]} x {value.shape[1]} matrix: "
+                           "for a scalar h, L_f h is one expression (sum the products)")
+            return None
+        value = value[0, 0]
+    try:
+        return sp.sympify(value)
+    except (sp.SympifyError, TypeError):
+        _report(False, f"{name} must return a sympy expression, got {value!r}")
+        return None
+
+
+def check_lie_derivative(fn):
+    """Chapter 4, exercise 4.1: a student's Lie derivative L_f h = (dh/dx) f (2.98).
+
+    Calls ``fn(h, f, x)`` on the small systems of the chapter (the chain of
+    integrators, the pendulum, a system whose terms cancel) and compares the result
+    with the definition; the feedback recognizes the gradient without f, the product
+    with g instead of f, and a result that is not a scalar.
 
     Parameters
     ----------
-    r : int
-        The student's relative degree.
+    fn : callable
+        ``fn(h, f, x)``: h a sympy expression, f and x sympy column matrices of
+        length n; returns L_f h as a sympy expression.
 
     Returns
     -------
     bool
-        True if the answer is right, False otherwise (the verdict is also printed).
+        True if every case is right, False otherwise (the verdict is also printed).
     """
-    r, bad = _scalar(r, "r", int)
-    if r is None:
-        return bad
-    if r == 3:
-        return _report(True, "right: y''' = u is the first derivative that sees u")
-    return _report(False, f"differentiate y until u appears: L_g h = 0, L_g L_f h = 0, ... "
-                          f"({r} is {'too small' if r < 3 else 'too large'})")
+    import sympy as sp
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    for h, f, g, x, _ in _lie_cases():
+        try:
+            got = _as_scalar_expr(fn(h, f, x), "your function")
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} "
+                                  f"for h = {h}, f = {list(f)}")
+        if got is None:
+            return False
+        ref = sum(sp.diff(h, xi) * fi for xi, fi in zip(x, f))
+        if sp.simplify(got - ref) == 0:
+            continue
+        if sp.simplify(got - sum(sp.diff(h, xi) for xi in x)) == 0:
+            return _report(False, f"for h = {h} you summed dh/dx_i without multiplying "
+                                  "each by f_i")
+        if sp.simplify(got - sum(sp.diff(h, xi) * gi for xi, gi in zip(x, g))) == 0:
+            return _report(False, f"for h = {h} that is L_g h: use the drift f, not g")
+        return _report(False, f"for h = {h}, f = {list(f)}: expected {sp.simplify(ref)}, "
+                              f"got {got} (L_f h = sum_i dh/dx_i f_i)")
+    return _report(True, "right: L_f h is the gradient of h times f, on every test system")
 
 
-def check_decoupling_matrix(A, q=None):
-    """Chapter 4: the thesis's decoupling matrix L_g L_f h at an initial pose.
+def check_relative_degree_fn(fn):
+    """Chapter 4, exercise 4.2: a student's relative degree of a single-input system.
 
-    The decoupling matrix at the linearity check's initial pose (thesis model and
-    constants, outputs (2.113)).  Accepts a 2 x 2 matrix and compares it with the
-    controller's to within 1e-8; the feedback spots swapped rows or recalls
-    L_g L_f h = (dh/dq) D^-1 B.
+    Calls ``fn(h, f, g, x)`` on the chapter's small systems and compares the result
+    with the smallest r for which L_g L_f^(r-1) h is not identically zero (None
+    when there is none up to the state dimension); the feedback names the failing
+    system and recognizes a missing ``simplify`` (a term that vanishes only after
+    sin^2 + cos^2 = 1) and an answer off by one.
 
     Parameters
     ----------
-    A : array_like, shape (2, 2)
-        The student's decoupling matrix.
-    q : array_like, shape (3,), optional
-        The pose [rad] in shape coordinates; None takes the thesis's initial pose
-        moved onto the outputs' zero set (``pose_on_outputs``).
+    fn : callable
+        ``fn(h, f, g, x)``: h a sympy expression, f, g and x sympy columns of
+        length n; returns the relative degree as an int, or None.
 
     Returns
     -------
     bool
-        True if the answer is right, False otherwise (the verdict is also printed).
+        True if every case is right, False otherwise (the verdict is also printed).
     """
-    from ..control.controller import Controller, pose_on_outputs
+    import sympy as sp
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    for h, f, g, x, r in _lie_cases():
+        try:
+            got = fn(h, f, g, x)
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} for h = {h}")
+        case = f"h = {h}, f = {list(f)}, g = {list(g)}"
+        if r is None:
+            if got is not None:
+                return _report(False, f"{case}: u never reaches y (L_g L_f^k h = 0 for every "
+                                      f"k < n), so return None, not {got!r}")
+            continue
+        if got is None or isinstance(got, bool) or not isinstance(got, (int, np.integer)):
+            return _report(False, f"{case}: return a whole number, got {got!r}")
+        if got == r:
+            continue
+        if got < r and any(t.has(sp.sin) for t in g):
+            return _report(False, f"{case}: L_g L_f^{got - 1} h only looks nonzero: simplify "
+                                  "it before testing (sin^2 + cos^2 - 1 = 0)")
+        return _report(False, f"{case}: expected {r}, got {got} (off by {got - r}: r is the "
+                              "number of derivatives of y until u appears, counting from 1)")
+    return _report(True, "right on every test system, including the one without a relative "
+                         "degree")
+
+
+def io_cases(which="visible"):
+    """States for exercise 4.3: (model, outputs, q, dq, v) tuples.
+
+    Parameters
+    ----------
+    which : {"visible", "hidden"}
+        "visible": the thesis dof-3 model with its outputs (2.113) and walk3's
+        Bezier constraints, seed 4; "hidden": other seeds, the physical dof-3
+        convention and RABBIT (dof 5).
+
+    Returns
+    -------
+    list of tuple
+        ``(model, outputs, q, dq, v)``; q, dq [rad, rad/s], v [rad/s^2].
+
+    Raises
+    ------
+    DesignError
+        For an unknown ``which``.
+    """
+    from ..gait import build
     from ..model.loader import numeric_model
-    from ..control.outputs import thesis_outputs
     from ..model.presets import preset
-    A, bad = _array(A, (2, 2), "A")
-    if A is None:
-        return bad
-    th = preset("thesis3")
-    m = numeric_model(3, th["params"], convention="thesis")
-    out = thesis_outputs(3)
-    q = pose_on_outputs(out, th["q0"]) if q is None else q
-    ref = Controller(m, out, np.zeros((2, 4))).lie(q, np.zeros(3))[2]
-    if np.allclose(A, ref, atol=1e-8):
-        return _report(True, "right: dh/dq D^-1 B, from one linear solve")
-    if np.allclose(A, ref[::-1], atol=1e-8):
-        return _report(False, "the rows are swapped: y1 is the torso q3, y2 the swing leg q2")
-    return _report(False, "L_g L_f h = (dh/dq) D^-1 B: solve D X = B, then take the rows of "
-                          "q3 and q2")
+    from ..control.outputs import thesis_outputs
+    if which == "visible":
+        th = preset("thesis3")
+        setups = [(numeric_model(3, th["params"], convention="thesis"), thesis_outputs(3))]
+        w = build("walk3")
+        setups.append((w.model, w.outputs))
+        seed = 4
+    elif which == "hidden":
+        setups = [(numeric_model(3, preset("physical3")["params"]), thesis_outputs(3))]
+        for name in ("walk3", "rabbit5"):
+            w = build(name)
+            setups.append((w.model, w.outputs))
+        seed = 2026
+    else:
+        raise DesignError(f"io_cases: which must be 'visible' or 'hidden', got {which!r}")
+    rng = np.random.default_rng(seed)
+    cases = []
+    for model, out in setups:
+        n = len(model.B)
+        for _ in range(3):
+            q = np.pi * np.ones(n) + rng.uniform(-0.4, 0.4, n)
+            q[-1] = rng.uniform(-0.3, 0.3)
+            cases.append((model, out, q, rng.normal(size=n), rng.normal(size=out.m) * 3))
+    return cases
+
+
+def yddot(model, outputs, q, dq, u):
+    """The outputs' accelerations y'' = H q'' + (dH/dt) dq under the torques u.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The swing-phase model.
+    outputs : OutputFamily
+        The outputs y = h(q).
+    q, dq : array_like, shape (n,)
+        The state [rad, rad/s].
+    u : array_like, shape (m,)
+        The torques [N m].
+
+    Returns
+    -------
+    ndarray, shape (m,)
+        y'' [rad/s^2].
+    """
+    _, _, H, curv = outputs.evaluate(q, dq)
+    return H @ model.accel(q, dq, u) + curv
+
+
+def check_io_law(fn, cases=None):
+    """Chapter 4, exercise 4.3: a student's input-output linearizing law (2.107).
+
+    Calls ``fn(model, outputs, q, dq, v)`` at the states of :func:`io_cases` and
+    checks that the torques give y'' = v through the model's own dynamics, to 1e-8;
+    the feedback recognizes a law without L_f^2 h, one without the curvature
+    (dH/dt) dq, and the sign of L_f^2 h.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(model, outputs, q, dq, v)`` returning the torques u, shape (m,) [N m].
+    cases : list of tuple, optional
+        ``(model, outputs, q, dq, v)``; the visible cases of :func:`io_cases` by default.
+
+    Returns
+    -------
+    bool
+        True if y'' = v at every state, False otherwise (the verdict is also printed).
+    """
+    from ..control.controller import Controller
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    cases = io_cases("visible") if cases is None else cases
+    for model, out, q, dq, v in cases:
+        where = f"{len(q)}-link model, outputs {type(out).__name__}, q = {np.round(q, 3)}"
+        try:
+            u = fn(model, out, q.copy(), dq.copy(), v.copy())
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} ({where})")
+        u, bad = _array(u, (out.m,), "u")
+        if u is None:
+            return bad
+        err = yddot(model, out, q, dq, u) - v
+        if np.abs(err).max() < 1e-8 * (1 + np.abs(v).max()):
+            continue
+        _, _, A, Lf2 = Controller(model, out, np.zeros((out.m, 2 * out.m))).lie(q, dq)
+        curv = out.evaluate(q, dq)[3]
+        guesses = {"v - L_f^2 h is missing L_f^2 h: u = A^-1 v cancels nothing":
+                   np.linalg.solve(A, v),
+                   "the sign of L_f^2 h: u = A^-1 (v - L_f^2 h), not A^-1 (v + L_f^2 h)":
+                   np.linalg.solve(A, v + Lf2),
+                   "L_f^2 h misses the curvature (dH/dt) dq (the 4th value of "
+                   "outputs.evaluate)": np.linalg.solve(A, v - (Lf2 - curv))}
+        for hint, guess in guesses.items():
+            if np.allclose(u, guess, rtol=1e-6, atol=1e-8):
+                return _report(False, f"{hint} ({where})")
+        return _report(False, f"y'' - v = {np.round(err, 4)} at {where}: build A = H D^-1 B "
+                              "and L_f^2 h = curvature - H D^-1 (C dq + G), then solve")
+    return _report(True, f"right: y'' = v at all {len(cases)} states")
 
 
 # -- chapter 5: LQR -------------------------------------------------------------------
