@@ -90,10 +90,8 @@ def _drop_explanations(nb):
     return nb
 
 
-try:
-    from nbconvert.preprocessors import Preprocessor as _Preprocessor
-except ImportError:                             # pragma: no cover - nbconvert comes with jupyter
-    _Preprocessor = object
+from nbconvert.preprocessors import Preprocessor as _Preprocessor
+from traitlets import Bool as _Bool
 
 
 class DropExplanations(_Preprocessor):
@@ -104,6 +102,9 @@ class DropExplanations(_Preprocessor):
     **kw
         Passed to :class:`nbconvert.preprocessors.Preprocessor`.
     """
+
+    #: on when registered by name (nbconvert's preprocessors default to off)
+    enabled = _Bool(True).tag(config=True)
 
     def preprocess(self, nb, resources):
         """Drop the explanation cells.

@@ -2,6 +2,7 @@
 the student notebooks generated from them, ``grade --json`` for one notebook, and an
 nbgrader course round trip (generate_assignment, autograde, the gradebook)."""
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -181,10 +182,14 @@ def test_grade_cli_on_a_chapter(tmp_path):
 
 
 @pytest.mark.skipif(not SOURCES, reason="no chapter is written as a source yet")
-def test_nbgrader_class_round_trip(tmp_path):
+def test_nbgrader_class_round_trip(tmp_path, monkeypatch):
     """A throwaway nbgrader course from a chapter's source: generate_assignment, three
     students (complete, partly wrong, empty), autograde, scores read from the gradebook."""
     from nbgrader.api import Gradebook
+    # nbgrader runs the venv's `alembic` for its gradebook: the venv's bin on PATH, as
+    # an activated venv would have it (the README's command does not activate it)
+    bindir = str(Path(sys.executable).parent)
+    monkeypatch.setenv("PATH", bindir + os.pathsep + os.environ.get("PATH", ""))
     src = SOURCES[0]
     course = tmp_path / "course"
     (course / "source" / "ch").mkdir(parents=True)
