@@ -160,3 +160,87 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+# -- chapter 2: the compass gait's D and G, the Christoffel C ------------------------------
+def _compass_right(q, p):
+    D, _, G = ex.compass_reference(q, (0.0, 0.0), p)
+    return D, G
+
+
+def _with(change):
+    def f(q, p):
+        D, G = _compass_right(q, p)
+        return change(D.copy(), G.copy(), q, p)
+    return f
+
+
+def test_compass_check_accepts_the_right_D_and_G(capsys):
+    assert ex.check_compass_D_G(_compass_right)
+    assert capsys.readouterr().out.startswith("\u2714")
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, G, q, p: (D * [[1, -1], [-1, 1]], G), "sign is flipped"),
+    (lambda D, G, q, p: (D, -G), "wrong sign"),
+    (lambda D, G, q, p: (D + [[p["m"] * (p["a"] ** 2 - p["b"] ** 2), 0], [0, 0]], G), "used a"),
+    (lambda D, G, q, p: (D - [[0, 0], [0, p["m_H"] * (p["a"] + p["b"]) ** 2]], G), "hip mass"),
+    (lambda D, G, q, p: (D + [[0, 1.0], [0, 0]], G), "not symmetric"),
+    (lambda D, G, q, p: (D, G * [1, 0.5]), "G[1]"),
+    (lambda D, G, q, p: (D[:1], G), "shape"),
+])
+def test_compass_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_compass_D_G(_with(wrong)) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_compass_check_survives_a_stub_and_a_non_function(capsys):
+    def stub(q, p):
+        raise NotImplementedError()
+    assert ex.check_compass_D_G(stub) is False
+    assert "not implemented" in capsys.readouterr().out
+    assert ex.check_compass_D_G(None) is False
+
+
+def test_compass_reference_is_the_package_compass_gait():
+    from biped_course.sim.compass import compass_gait
+    p = {"m": 3.0, "m_H": 8.0, "a": 0.55, "b": 0.4, "g": 9.81}
+    x = np.array([0.3, -0.2, 0.5, -1.0])
+    D, C, G = ex.compass_reference(x[:2], x[2:], p)
+    assert np.allclose(np.linalg.solve(D, -C @ x[2:] - G), compass_gait(**p).flow(0.0, x)[2:])
+    Dq = lambda q: ex.compass_reference(q, (0, 0), p)[0]
+    assert np.allclose(ex._christoffel_reference(Dq, x[:2], x[2:]), C, atol=1e-8)
+
+
+def _fd(h=1e-6, central=True):
+    def dD(D, q):
+        n = len(q)
+        out = np.empty((n, n, n))
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = h
+            out[i] = (D(q + e) - (D(q - e) if central else D(q))) / (2 * h if central else h)
+        return out
+    return dD
+
+
+def test_christoffel_check_accepts_the_right_C_on_dof_3_and_dof_5():
+    import biped_course as bc
+    right = lambda D, q, dq: ex._christoffel_reference(D, q, dq)
+    assert ex.check_christoffel(right)
+    assert ex.check_christoffel(right, model=bc.numeric_model(5, bc.preset("rabbit")["params"]))
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq).T, "transposed"),
+    (lambda D, q, dq: (D(q + 1e-6 * dq) - D(q - 1e-6 * dq)) / 4e-6, "Ddot/2"),
+    (lambda D, q, dq: (np.einsum("ikj,i->kj", _fd()(D, q), dq)
+                       - 0.5 * np.einsum("kij,i->kj", _fd()(D, q), dq)), "not the Christoffel"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-3) * (1 + 1e-4), "not accurate"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-12), "not accurate"),
+    (lambda D, q, dq: np.zeros((3, 3)), "C_kj = sum_i"),
+    (lambda D, q, dq: None, "shape"),
+])
+def test_christoffel_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_christoffel(wrong) is False
+    assert hint in capsys.readouterr().out

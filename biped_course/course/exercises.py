@@ -269,6 +269,217 @@ def check_property_of_C(answer):
     return _report(False, "answer 'C symmetric' or 'Ddot - 2C skew'")
 
 
+def compass_reference(q, dq, p):
+    """The compass gait's D, C and G (Goswami, Thuilot and Espiau 1998).
+
+    Angles from the vertical, q = [theta_ns, theta_s] (swing leg, stance leg), legs of
+    mass m with the mass a from the foot and b from the hip, hip mass m_H; the same
+    model as :func:`~biped_course.sim.compass.compass_gait`.
+
+    Parameters
+    ----------
+    q, dq : array_like, shape (2,)
+        Leg angles [rad] and rates [rad/s].
+    p : dict
+        ``m``, ``m_H`` [kg], ``a``, ``b`` [m] and ``g`` [m/s^2].
+
+    Returns
+    -------
+    D : ndarray, shape (2, 2)
+        Mass matrix [kg m^2].
+    C : ndarray, shape (2, 2)
+        Christoffel Coriolis matrix [kg m^2/s].
+    G : ndarray, shape (2,)
+        Gravity vector [N m].
+    """
+    tn, ts = q
+    dn, ds = dq
+    m, mH, a, b, g = (p[k] for k in ("m", "m_H", "a", "b", "g"))
+    l = a + b
+    c, s = np.cos(ts - tn), np.sin(ts - tn)
+    D = np.array([[m * b * b, -m * l * b * c], [-m * l * b * c, (mH + m) * l * l + m * a * a]])
+    C = np.array([[0.0, m * l * b * s * ds], [-m * l * b * s * dn, 0.0]])
+    G = np.array([m * b * g * np.sin(tn), -(mH * l + m * a + m * l) * g * np.sin(ts)])
+    return D, C, G
+
+
+#: the parameter sets and poses check_compass_D_G tries (hidden tests use others)
+_COMPASS_CASES = (
+    ({"m": 5.0, "m_H": 10.0, "a": 0.5, "b": 0.5, "g": 9.8}, (-0.32, 0.22)),
+    ({"m": 5.0, "m_H": 10.0, "a": 0.5, "b": 0.5, "g": 9.8}, (0.4, -0.1)),
+    ({"m": 2.0, "m_H": 7.0, "a": 0.6, "b": 0.3, "g": 9.81}, (0.25, -0.35)),
+)
+
+
+def check_compass_D_G(compass_D_G):
+    """Chapter 2: the compass gait's mass matrix D and gravity vector G.
+
+    Calls ``compass_D_G(q, p)`` at a few poses and two parameter sets (one with the
+    leg's mass off its middle, a != b) and compares with :func:`compass_reference`.
+    The feedback names the first wrong entry and says what it should contain: the
+    swing leg turning about the hip, the hip and both legs riding on the stance leg,
+    the sign of the coupling, the sign of gravity, a and b swapped.
+
+    Parameters
+    ----------
+    compass_D_G : callable
+        ``compass_D_G(q, p) -> (D, G)`` with q = [theta_ns, theta_s] [rad] and p a dict
+        with ``m``, ``m_H``, ``a``, ``b``, ``g``; D (2, 2) [kg m^2], G (2,) [N m].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(compass_D_G):
+        return _report(False, f"pass your function itself, compass_D_G, not {compass_D_G!r}")
+    for p, q in _COMPASS_CASES:
+        try:
+            out = compass_D_G(np.array(q), dict(p))
+            D_s, G_s = out
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of compass_D_G")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"compass_D_G(q={q}, p={p}) raised {type(err).__name__}: {err}")
+        D_s, bad = _array(D_s, (2, 2), "D")
+        if D_s is None:
+            return bad
+        G_s, bad = _array(G_s, (2,), "G")
+        if G_s is None:
+            return bad
+        D, _, G = compass_reference(q, (0.0, 0.0), p)
+        where = f"at q = {q} with m={p['m']}, m_H={p['m_H']}, a={p['a']}, b={p['b']}"
+        tol = 1e-9 * (1 + np.abs(D).max())
+        if abs(D_s[0, 1] - D_s[1, 0]) > tol:
+            return _report(False, f"D is not symmetric {where}: D[0,1] = {D_s[0, 1]:.4f} but "
+                                  f"D[1,0] = {D_s[1, 0]:.4f}. Read D off K = dq^T D dq / 2 and "
+                                  "split the cross term evenly")
+        if abs(D_s[0, 0] - D[0, 0]) > tol:
+            hint = (" You used a where the swing leg's mass is b from the hip." if
+                    abs(D_s[0, 0] - p["m"] * p["a"] ** 2) < tol else "")
+            return _report(False, f"D[0,0] is {D_s[0, 0]:.4f}, should be {D[0, 0]:.4f} {where}: "
+                                  "with the stance leg held, the swing leg turns about the hip, "
+                                  f"its mass b from the pivot.{hint}")
+        if abs(D_s[0, 1] - D[0, 1]) > tol:
+            hint = (" The sign is flipped: the velocities of hip and swing mass add with "
+                    "-cos(theta_s - theta_ns) (write both velocity vectors out)."
+                    if abs(D_s[0, 1] + D[0, 1]) < tol else
+                    " It is -m l b cos(theta_s - theta_ns): the cross term of the swing "
+                    "mass's speed, the hip's velocity (length l) dotted with the swing "
+                    "leg's turning (length b).")
+            return _report(False, f"D[0,1] is {D_s[0, 1]:.4f}, should be {D[0, 1]:.4f} {where}.{hint}")
+        if abs(D_s[1, 1] - D[1, 1]) > tol:
+            return _report(False, f"D[1,1] is {D_s[1, 1]:.4f}, should be {D[1, 1]:.4f} {where}: "
+                                  "when only the stance leg turns, its own mass circles the foot "
+                                  "at radius a, and the hip mass and the whole swing leg ride on "
+                                  "the hip at radius l = a + b")
+        gtol = 1e-9 * (1 + np.abs(G).max())
+        if np.allclose(G_s, -G, atol=gtol):
+            return _report(False, f"G has the wrong sign {where}: G = dV/dq, and V grows when "
+                                  "a mass rises (g points down)")
+        for i, name in enumerate(("swing", "stance")):
+            if abs(G_s[i] - G[i]) > gtol:
+                return _report(False, f"G[{i}] ({name} leg) is {G_s[i]:.4f}, should be "
+                                      f"{G[i]:.4f} {where}: differentiate V = g * (sum of mass "
+                                      "times height) by this angle; every mass above the "
+                                      "joint counts")
+    return _report(True, "right: D and G agree with the compass-gait model at every pose and "
+                         "both parameter sets (also with a != b)")
+
+
+def _christoffel_reference(D_fun, q, dq, eps=1e-6):
+    """Christoffel C of a numeric mass matrix by central differences (the reference)."""
+    q, dq = np.asarray(q, float), np.asarray(dq, float)
+    n = len(q)
+    dD = np.empty((n, n, n))                   # dD[i] = dD/dq_i
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps
+        dD[i] = (np.asarray(D_fun(q + e)) - np.asarray(D_fun(q - e))) / (2 * eps)
+    # C_kj = sum_i (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) dq_i / 2
+    return 0.5 * (np.einsum("ikj,i->kj", dD, dq) + np.einsum("jki,i->kj", dD, dq)
+                  - np.einsum("kij,i->kj", dD, dq))
+
+
+def check_christoffel(christoffel_C, model=None, states=None):
+    """Chapter 2: C from the Christoffel symbols of a numeric mass matrix.
+
+    Calls ``christoffel_C(D, q, dq)`` with ``D`` the compiled dof-3 model's mass matrix
+    (a function of q only) at a few states and compares with the model's own C (2.33).
+    The feedback tells apart the usual mistakes: C transposed (indices of the
+    Christoffel symbol mixed up), C = Ddot / 2 (skew property true, C dq wrong), a C
+    with the right product C dq but not the Christoffel one, and a finite-difference
+    step too large or too small.
+
+    Parameters
+    ----------
+    christoffel_C : callable
+        ``christoffel_C(D, q, dq) -> C`` with D a callable q -> (n, n) array, q and dq
+        arrays of shape (n,); C (n, n) [kg m^2/s].
+    model : NumericModel, optional
+        The model whose D is handed over and whose C is the reference; None takes the
+        physical dof-3 model (preset ``physical3``).
+    states : sequence of (q, dq), optional
+        The states to test; None takes three fixed random states.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..model.loader import numeric_model
+    from ..model.presets import preset
+    if not callable(christoffel_C):
+        return _report(False, f"pass your function itself, christoffel_C, not {christoffel_C!r}")
+    if model is None:
+        model = numeric_model(3, preset("physical3")["params"])
+    n = model.dof
+    if states is None:
+        rng = np.random.default_rng(20)
+        states = [(rng.uniform(-np.pi, np.pi, n), rng.normal(size=n)) for _ in range(3)]
+    for q, dq in states:
+        q, dq = np.asarray(q, float), np.asarray(dq, float)
+        try:
+            C_s = christoffel_C(model.D, q.copy(), dq.copy())
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of christoffel_C")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"christoffel_C raised {type(err).__name__}: {err}")
+        C_s, bad = _array(C_s, (n, n), "C")
+        if C_s is None:
+            return bad
+        C = np.asarray(model.C(q, dq))
+        scale = 1 + np.abs(C).max()
+        if np.abs(C_s - C).max() < 1e-6 * scale:
+            continue
+        where = f"at q = {np.round(q, 3)}, dq = {np.round(dq, 3)}"
+        eps = 1e-6
+        Ddot = (np.asarray(model.D(q + eps * dq)) - np.asarray(model.D(q - eps * dq))) / (2 * eps)
+        if np.abs(C_s - C.T).max() < 1e-6 * scale:
+            return _report(False, f"you return C transposed {where}: in C_kj = sum_i c_ijk dq_i "
+                                  "the row k is the equation and j multiplies dq_j; check which "
+                                  "index the minus term dD_ij/dq_k differentiates by")
+        if np.abs(C_s - Ddot / 2).max() < 1e-6 * scale:
+            return _report(False, f"your C is Ddot/2 {where}: Ddot - 2C = 0 is skew, but C dq "
+                                  "misses the term -(1/2) d(dq^T D dq)/dq from dK/dq; use all "
+                                  "three terms of the Christoffel symbol")
+        err = np.abs(C_s - C).max() / scale
+        if err < 1e-2:
+            return _report(False, f"close but not accurate {where} (relative error {err:.1e}): "
+                                  "use central differences (D(q + h e_i) - D(q - h e_i)) / 2h "
+                                  "with h about 1e-6 (a larger h leaves truncation error, "
+                                  "a much smaller one rounding error)")
+        if np.abs(C_s @ dq - C @ dq).max() < 1e-6 * scale:
+            return _report(False, f"C dq is right but C is not the Christoffel matrix {where}: "
+                                  "the equations of motion are fine, but Ddot - 2C is not "
+                                  "skew-symmetric. Split the terms as c_ijk dq_i, not another way")
+        return _report(False, f"C is off {where} (largest error {np.abs(C_s - C).max():.3g}): "
+                              "C_kj = sum_i (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) dq_i / 2, "
+                              "with dD/dq_i from a central difference of D")
+    return _report(True, f"right: your C agrees with the model's at {len(states)} states, so "
+                         "Ddot - 2C is skew-symmetric and an unforced swing conserves energy")
+
+
 # -- chapter 3: impact ----------------------------------------------------------------
 def impact_case():
     """Chapter 3's impact case: a three-link biped just before its swing foot lands.
