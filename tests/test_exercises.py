@@ -244,3 +244,50 @@ def test_christoffel_check_accepts_the_right_C_on_dof_3_and_dof_5():
 def test_christoffel_check_names_the_mistake(wrong, hint, capsys):
     assert ex.check_christoffel(wrong) is False
     assert hint in capsys.readouterr().out
+
+
+# -- chapter 1: shape -> DH as a function, the dof-5 swing foot ---------------------------
+def _dh_right(q):
+    q1, q2, q3, q4, q5 = q
+    return np.array([-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, -q4, q2 - np.pi])
+
+
+def _u(psi):
+    return np.array([np.sin(psi), np.cos(psi)])
+
+
+def _foot_right(q, l):
+    q1, q2, q3, q4, q5 = q
+    return (-l[0] * _u(q1 + q2 + q5) - l[1] * _u(q2 + q5)
+            + l[2] * _u(q3 + q5) + l[3] * _u(q3 + q4 + q5))
+
+
+def test_shape_to_dh_check(capsys):
+    assert ex.check_shape_to_dh(_dh_right)
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) + 2 * np.pi)      # wrapping is fine
+    capsys.readouterr()
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) * [1, 1, 1, -1, 1]) is False
+    assert "errata 8" in capsys.readouterr().out
+    assert ex.check_shape_to_dh(lambda q: None) is False
+    assert ex.check_shape_to_dh("R q + phi") is False
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda q, l: _foot_right(q, l) * [-1, 1], "mirrored"),
+    (lambda q, l: -_foot_right(q, l), "sign is flipped"),
+    (lambda q, l: _foot_right(q, l) - l[3] * _u(q[2] + q[3] + q[4]), "swing knee"),
+    (lambda q, l: _foot_right(q, [l[0]] * 5), "Check the hip first"),
+    (lambda q, l: _foot_right(q, l)[:1], "shape"),
+])
+def test_swing_foot_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_swing_foot(_foot_right)
+    capsys.readouterr()
+    assert ex.check_swing_foot(wrong) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_swing_foot_check_survives_a_stub(capsys):
+    def stub(q, l):
+        raise NotImplementedError()
+    assert ex.check_swing_foot(stub) is False
+    assert "not implemented" in capsys.readouterr().out

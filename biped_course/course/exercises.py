@@ -122,6 +122,121 @@ def check_hip_position(p_hip, dof=3, q=None):
     return _report(False, f"not quite: check (2.22) with q1 + q3 = {th['q0'][0] + th['q0'][2]:.4f}")
 
 
+#: dof-5 poses check_shape_to_dh and check_swing_foot try (hidden tests use others)
+_POSES_5 = ((0.1, 2.9, 3.4, 0.5, 0.2), (0.3, 2.6, 3.7, 0.9, -0.1), (-0.2, 3.3, 2.8, 0.4, 0.35))
+
+
+def check_shape_to_dh(shape_to_dh):
+    """Chapter 1: a function converting dof-5 shape coordinates to DH angles (2.25).
+
+    Calls ``shape_to_dh(q_shape)`` at a few poses and compares each result with
+    :func:`~biped_course.model.kinematics.shape2rel` modulo 2 pi (through
+    :func:`check_shape_to_relative`, whose feedback names the wrong entries and spots
+    the swing knee's sign, erratum 8).
+
+    Parameters
+    ----------
+    shape_to_dh : callable
+        ``shape_to_dh(q_shape) -> q_rel``, both arrays of shape (5,) [rad].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(shape_to_dh):
+        return _report(False, f"pass your function itself, shape_to_dh, not {shape_to_dh!r}")
+    for q in _POSES_5:
+        try:
+            q_rel = shape_to_dh(np.array(q))
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of shape_to_dh")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"shape_to_dh({q}) raised {type(err).__name__}: {err}")
+        print(f"q_shape = {q}:", end=" ")
+        if not check_shape_to_relative(q, q_rel):
+            return False
+    return _report(True, f"right at all {len(_POSES_5)} poses")
+
+
+def _rabbit_like(l):
+    """Rabbit's parameters with the link lengths l (5,) [m]; centres of mass kept inside."""
+    from ..model.presets import preset
+    p = dict(preset("rabbit")["params"])
+    for i, li in enumerate(l, start=1):
+        p[f"c{i}"] = p[f"c{i}"] * li / p[f"l{i}"]
+        p[f"l{i}"] = float(li)
+    return p
+
+
+#: link lengths check_swing_foot tries: Rabbit's, and all five different
+_LENGTHS_5 = ((0.4, 0.4, 0.4, 0.4, 0.625), (0.45, 0.5, 0.35, 0.3, 0.6))
+
+
+def check_swing_foot(swing_foot):
+    """Chapter 1: forward kinematics of the dof-5 swing foot in shape coordinates.
+
+    Calls ``swing_foot(q, l)`` at a few poses and two sets of link lengths (all five
+    different in the second) and compares with the package's compiled kinematics.
+    The feedback spots a mirrored x (the angles turn clockwise), a foot placed from
+    the wrong end of the chain, a knee angle left out, and lengths mixed up.
+
+    Parameters
+    ----------
+    swing_foot : callable
+        ``swing_foot(q, l) -> (x, y)`` with q the shape coordinates (5,) [rad] and l the
+        link lengths [l1, ..., l5] [m] (stance shin, stance thigh, swing thigh, swing
+        shin, torso); the stance foot is at the origin.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..model.loader import numeric_model
+    if not callable(swing_foot):
+        return _report(False, f"pass your function itself, swing_foot, not {swing_foot!r}")
+    for l in _LENGTHS_5:
+        m = numeric_model(5, _rabbit_like(l))
+        for q0 in _POSES_5:
+            q = np.array(q0)
+            try:
+                p = swing_foot(q.copy(), list(l))
+            except NotImplementedError:
+                return _report(False, "not implemented yet: write the body of swing_foot")
+            except Exception as err:      # noqa: BLE001 -- the student's code may raise anything
+                return _report(False, f"swing_foot({q0}, {l}) raised "
+                                      f"{type(err).__name__}: {err}")
+            p, bad = _array(p, (2,), "the swing foot")
+            if p is None:
+                return bad
+            pts = m.positions(q)
+            ref = pts[4]
+            if np.allclose(p, ref, atol=1e-9):
+                continue
+            where = f"at q = {q0} with l = {l}"
+            if np.allclose(p, [-ref[0], ref[1]], atol=1e-9):
+                return _report(False, f"x is mirrored {where}: shape angles turn clockwise from "
+                                      "the upward vertical, so a link at angle psi points along "
+                                      "[sin psi, cos psi]")
+            if np.allclose(p, -ref, atol=1e-9):
+                return _report(False, f"the sign is flipped {where}: walk from the stance foot "
+                                      "up to the hip (against the stance links' direction), "
+                                      "then down the swing leg (along its links)")
+            if np.allclose(p, pts[3], atol=1e-9):
+                return _report(False, f"that is the swing knee {where}: add the swing shin, "
+                                      "l4 along psi4 = q3 + q4 + q5")
+            hip = pts[2]
+            err_hip = np.abs(p - ref).max()
+            return _report(False, f"the foot is off by {err_hip:.4f} m {where} (should be "
+                                  f"({ref[0]:.4f}, {ref[1]:.4f})). Check the hip first: it "
+                                  f"should be at ({hip[0]:.4f}, {hip[1]:.4f}); the link "
+                                  "directions are psi = [q1 + q2 + q5, q2 + q5, q3 + q5, "
+                                  "q3 + q4 + q5, q5], each link with its own length")
+    return _report(True, f"right at {len(_POSES_5)} poses and {len(_LENGTHS_5)} sets of link "
+                         "lengths")
+
+
 # -- chapter 2: Lagrange --------------------------------------------------------------
 #: D(1,1) of the physical dof-3 model, term by term: (symbol, its coefficient as a
 #: string in the model's symbols, what the term is).  c1 is measured from the hip, so
