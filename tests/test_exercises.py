@@ -15,10 +15,14 @@ from biped_course.control import lqr
     lambda: ex.check_D11_physical("J1 + m1*c1**2"),
     lambda: ex.check_D11_physical("not an expression ((("),
     lambda: ex.check_property_of_C("C symmetric"),
-    lambda: ex.check_post_impact_velocity([0, 0, 0]),
+    lambda: ex.check_impact_map(None),
+    lambda: ex.check_impact_map(lambda model, q, dq: (q, dq, np.zeros(2))),
+    lambda: ex.check_step_range([0.3, 1.5]),
+    lambda: ex.check_step_range("wide"),
     lambda: ex.check_friction(0.1),
-    lambda: ex.check_relative_degree(2),
-    lambda: ex.check_decoupling_matrix(np.eye(2)),
+    lambda: ex.check_lie_derivative(None),
+    lambda: ex.check_relative_degree_fn(lambda h, f, g, x: 2),
+    lambda: ex.check_io_law(lambda model, out, q, dq, v: np.zeros(out.m)),
     lambda: ex.check_lqr_gain(np.zeros((2, 4)), [0.1, 1, 0.1, 1], [20, 20]),
     lambda: ex.check_poles([-1, -2, -3, -4], lqr.THESIS_K),
     lambda: ex.check_rk4_limit(0.02),
@@ -49,15 +53,15 @@ def test_hints_name_the_mistake(capsys):
     ex.check_shape_to_relative(q, [-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, q4, q2 - np.pi])
     assert "errata 8" in capsys.readouterr().out
     m, qq, dq = ex.impact_case()
-    ex.check_post_impact_velocity(m.impact(qq, dq).dq_extended[:3])
+    ex.check_impact_map(lambda model, q, dq: (model.Q @ q + model.Pi,
+                                              model.impact(q, dq).dq_extended[:len(q)],
+                                              model.impact(q, dq).F))
     assert "relabelling" in capsys.readouterr().out
 
 
 def test_right_answers_pass():
     m, q, dq = ex.impact_case()
-    assert ex.check_post_impact_velocity(m.impact(q, dq).dq)
     assert ex.check_friction(m.impact(q, dq).friction_ratio)
-    assert ex.check_relative_degree(3)
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
@@ -122,7 +126,7 @@ def test_friction_check_accepts_the_precision_exercise_3_2_asks_for():
     nb = json.loads((Path(__file__).resolve().parent.parent / "notebooks"
                      / "03_impact.ipynb").read_text())
     text = {c["id"]: "".join(c["source"]) for c in nb["cells"]}
-    assert "0.1 %" in text["cell-16"] and "four significant digits" in text["cell-16"]
+    assert "0.1 %" in text["cell-14"] and "four significant digits" in text["cell-14"]
     code = "\n".join(t for c, t in zip(nb["cells"], text.values()) if c["cell_type"] == "code")
     assert "res.friction_ratio" not in code      # the case's ratio is the exercise's answer
 def test_chapter_10_checks(capsys):
@@ -298,3 +302,211 @@ def test_chapter_9_torque_limit(capsys):
                      "lower")):
         assert ex.check_rabbit_torque_limit(u) is False
         assert hint in capsys.readouterr().out
+
+
+# -- chapter 2: the compass gait's D and G, the Christoffel C ------------------------------
+def _compass_right(q, p):
+    D, _, G = ex.compass_reference(q, (0.0, 0.0), p)
+    return D, G
+
+
+def _with(change):
+    def f(q, p):
+        D, G = _compass_right(q, p)
+        return change(D.copy(), G.copy(), q, p)
+    return f
+
+
+def test_compass_check_accepts_the_right_D_and_G(capsys):
+    assert ex.check_compass_D_G(_compass_right)
+    assert capsys.readouterr().out.startswith("\u2714")
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, G, q, p: (D * [[1, -1], [-1, 1]], G), "sign is flipped"),
+    (lambda D, G, q, p: (D, -G), "wrong sign"),
+    (lambda D, G, q, p: (D + [[p["m"] * (p["a"] ** 2 - p["b"] ** 2), 0], [0, 0]], G), "used a"),
+    (lambda D, G, q, p: (D - [[0, 0], [0, p["m_H"] * (p["a"] + p["b"]) ** 2]], G), "hip mass"),
+    (lambda D, G, q, p: (D + [[0, 1.0], [0, 0]], G), "not symmetric"),
+    (lambda D, G, q, p: (D, G * [1, 0.5]), "G[1]"),
+    (lambda D, G, q, p: (D[:1], G), "shape"),
+])
+def test_compass_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_compass_D_G(_with(wrong)) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_compass_check_survives_a_stub_and_a_non_function(capsys):
+    def stub(q, p):
+        raise NotImplementedError()
+    assert ex.check_compass_D_G(stub) is False
+    assert "not implemented" in capsys.readouterr().out
+    assert ex.check_compass_D_G(None) is False
+
+
+def test_compass_reference_is_the_package_compass_gait():
+    from biped_course.sim.compass import compass_gait
+    p = {"m": 3.0, "m_H": 8.0, "a": 0.55, "b": 0.4, "g": 9.81}
+    x = np.array([0.3, -0.2, 0.5, -1.0])
+    D, C, G = ex.compass_reference(x[:2], x[2:], p)
+    assert np.allclose(np.linalg.solve(D, -C @ x[2:] - G), compass_gait(**p).flow(0.0, x)[2:])
+    Dq = lambda q: ex.compass_reference(q, (0, 0), p)[0]
+    assert np.allclose(ex._christoffel_reference(Dq, x[:2], x[2:]), C, atol=1e-8)
+
+
+def _fd(h=1e-6, central=True):
+    def dD(D, q):
+        n = len(q)
+        out = np.empty((n, n, n))
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = h
+            out[i] = (D(q + e) - (D(q - e) if central else D(q))) / (2 * h if central else h)
+        return out
+    return dD
+
+
+def test_christoffel_check_accepts_the_right_C_on_dof_3_and_dof_5():
+    import biped_course as bc
+    right = lambda D, q, dq: ex._christoffel_reference(D, q, dq)
+    assert ex.check_christoffel(right)
+    assert ex.check_christoffel(right, model=bc.numeric_model(5, bc.preset("rabbit")["params"]))
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq).T, "transposed"),
+    (lambda D, q, dq: (D(q + 1e-6 * dq) - D(q - 1e-6 * dq)) / 4e-6, "Ddot/2"),
+    (lambda D, q, dq: (np.einsum("ikj,i->kj", _fd()(D, q), dq)
+                       - 0.5 * np.einsum("kij,i->kj", _fd()(D, q), dq)), "not the Christoffel"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-3) * (1 + 1e-4), "not accurate"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-12), "not accurate"),
+    (lambda D, q, dq: np.zeros((3, 3)), "C_kj = sum_i"),
+    (lambda D, q, dq: None, "shape"),
+])
+def test_christoffel_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_christoffel(wrong) is False
+    assert hint in capsys.readouterr().out
+
+
+# -- chapter 1: shape -> DH as a function, the dof-5 swing foot ---------------------------
+def _dh_right(q):
+    q1, q2, q3, q4, q5 = q
+    return np.array([-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, -q4, q2 - np.pi])
+
+
+def _u(psi):
+    return np.array([np.sin(psi), np.cos(psi)])
+
+
+def _foot_right(q, l):
+    q1, q2, q3, q4, q5 = q
+    return (-l[0] * _u(q1 + q2 + q5) - l[1] * _u(q2 + q5)
+            + l[2] * _u(q3 + q5) + l[3] * _u(q3 + q4 + q5))
+
+
+def test_shape_to_dh_check(capsys):
+    assert ex.check_shape_to_dh(_dh_right)
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) + 2 * np.pi)      # wrapping is fine
+    capsys.readouterr()
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) * [1, 1, 1, -1, 1]) is False
+    assert "errata 8" in capsys.readouterr().out
+    assert ex.check_shape_to_dh(lambda q: None) is False
+    assert ex.check_shape_to_dh("R q + phi") is False
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda q, l: _foot_right(q, l) * [-1, 1], "mirrored"),
+    (lambda q, l: -_foot_right(q, l), "sign is flipped"),
+    (lambda q, l: _foot_right(q, l) - l[3] * _u(q[2] + q[3] + q[4]), "swing knee"),
+    (lambda q, l: _foot_right(q, [l[0]] * 5), "Check the hip first"),
+    (lambda q, l: _foot_right(q, l)[:1], "shape"),
+])
+def test_swing_foot_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_swing_foot(_foot_right)
+    capsys.readouterr()
+    assert ex.check_swing_foot(wrong) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_swing_foot_check_survives_a_stub(capsys):
+    def stub(q, l):
+        raise NotImplementedError()
+    assert ex.check_swing_foot(stub) is False
+    assert "not implemented" in capsys.readouterr().out
+
+
+def _lie(h, f, x):
+    import sympy as sp
+    return sum(sp.diff(h, xi) * fi for xi, fi in zip(x, f))
+
+
+def _rd(h, f, g, x, simplify=True, start=1):
+    import sympy as sp
+    Lk = h
+    for k in range(1, len(x) + 1):
+        e = _lie(Lk, g, x)
+        if (sp.simplify(e) if simplify else e) != 0:
+            return k - 1 + start
+        Lk = _lie(Lk, f, x)
+    return None
+
+
+def _law(model, out, q, dq, v, curvature=True, sign=-1):
+    _, _, H, curv = out.evaluate(q, dq)
+    X = np.linalg.solve(model.D(q), np.column_stack([model.B, model.h(q, dq)]))
+    Lf2 = (curv if curvature else 0) - H @ X[:, -1]
+    return np.linalg.solve(H @ X[:, :-1], v + sign * Lf2)
+
+
+def test_chapter_4_checks(capsys):
+    """Chapter 4: the right Lie derivative, relative degree and law pass (also on the
+    hidden cases); the usual slips are named."""
+    import sympy as sp
+    assert ex.check_lie_derivative(_lie)
+    assert not ex.check_lie_derivative(lambda h, f, x: sum(sp.diff(h, xi) for xi in x))
+    assert "without multiplying" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_lie_derivative(lambda h, f, x: sp.Matrix([h]).jacobian(x))
+    assert "matrix" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_relative_degree_fn(_rd)
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, simplify=False))
+    assert "simplify" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, start=0))
+    assert "off by -1" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_io_law(_law) and ex.check_io_law(_law, ex.io_cases("hidden"))
+    assert not ex.check_io_law(lambda *a: _law(*a, curvature=False))
+    assert "curvature" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda *a: _law(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda m, o, q, dq, v: np.linalg.solve(
+        o.H(q) @ np.linalg.solve(m.D(q), m.B), v))
+    assert "missing L_f^2 h" in capsys.readouterr().out.splitlines()[-1]
+
+
+def _impact(model, q, dq, sign=-1, relabel=True):
+    n = len(q)
+    De, E = model.Di(q), model.J_end(q)
+    sol = np.linalg.solve(np.block([[De, sign * E.T], [E, np.zeros((2, 2))]]),
+                          np.r_[De @ np.r_[dq, 0, 0], 0, 0])
+    Q = model.Q if relabel else np.eye(n)
+    return Q @ q + (model.Pi if relabel else 0), Q @ sol[:n], sol[n + 2:]
+
+
+def test_chapter_3_checks(capsys):
+    """Chapter 3: the right impact map and step range pass (the map also on the hidden
+    cases); the usual slips are named."""
+    assert ex.check_impact_map(_impact) and ex.check_impact_map(_impact, ex.impact_cases("hidden"))
+    assert not ex.check_impact_map(lambda *a: _impact(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_impact_map(lambda *a: _impact(*a, relabel=False))
+    assert "old pose" in capsys.readouterr().out.splitlines()[-1]
+    lo, hi = ex._feasible_step_range()
+    assert 0.07 < lo < 0.08 and 0.94 < hi < 0.96
+    assert ex.check_step_range((lo + 1e-3, hi - 1e-3))
+    assert not ex.check_step_range((lo - 0.01, hi - 0.01))
+    assert "friction" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((lo + 0.01, hi + 0.01))
+    assert "into the ground" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((0.3, 0.6))
+    assert "widen" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range(np.arcsin(np.array([lo, hi]) / 2))
+    assert "half angles" in capsys.readouterr().out.splitlines()[-1]

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import DesignError
+
 OK, NO = "\u2714", "\u2718"
 
 
@@ -120,6 +122,121 @@ def check_hip_position(p_hip, dof=3, q=None):
         return _report(False, "the sign is flipped: p1 = l1 [cos(-pi/2 - q1 - q3), "
                               "sin(-pi/2 - q1 - q3)] points from the foot up to the hip")
     return _report(False, f"not quite: check (2.22) with q1 + q3 = {th['q0'][0] + th['q0'][2]:.4f}")
+
+
+#: dof-5 poses check_shape_to_dh and check_swing_foot try (hidden tests use others)
+_POSES_5 = ((0.1, 2.9, 3.4, 0.5, 0.2), (0.3, 2.6, 3.7, 0.9, -0.1), (-0.2, 3.3, 2.8, 0.4, 0.35))
+
+
+def check_shape_to_dh(shape_to_dh):
+    """Chapter 1: a function converting dof-5 shape coordinates to DH angles (2.25).
+
+    Calls ``shape_to_dh(q_shape)`` at a few poses and compares each result with
+    :func:`~biped_course.model.kinematics.shape2rel` modulo 2 pi (through
+    :func:`check_shape_to_relative`, whose feedback names the wrong entries and spots
+    the swing knee's sign, erratum 8).
+
+    Parameters
+    ----------
+    shape_to_dh : callable
+        ``shape_to_dh(q_shape) -> q_rel``, both arrays of shape (5,) [rad].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(shape_to_dh):
+        return _report(False, f"pass your function itself, shape_to_dh, not {shape_to_dh!r}")
+    for q in _POSES_5:
+        try:
+            q_rel = shape_to_dh(np.array(q))
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of shape_to_dh")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"shape_to_dh({q}) raised {type(err).__name__}: {err}")
+        print(f"q_shape = {q}:", end=" ")
+        if not check_shape_to_relative(q, q_rel):
+            return False
+    return _report(True, f"right at all {len(_POSES_5)} poses")
+
+
+def _rabbit_like(l):
+    """Rabbit's parameters with the link lengths l (5,) [m]; centres of mass kept inside."""
+    from ..model.presets import preset
+    p = dict(preset("rabbit")["params"])
+    for i, li in enumerate(l, start=1):
+        p[f"c{i}"] = p[f"c{i}"] * li / p[f"l{i}"]
+        p[f"l{i}"] = float(li)
+    return p
+
+
+#: link lengths check_swing_foot tries: Rabbit's, and all five different
+_LENGTHS_5 = ((0.4, 0.4, 0.4, 0.4, 0.625), (0.45, 0.5, 0.35, 0.3, 0.6))
+
+
+def check_swing_foot(swing_foot):
+    """Chapter 1: forward kinematics of the dof-5 swing foot in shape coordinates.
+
+    Calls ``swing_foot(q, l)`` at a few poses and two sets of link lengths (all five
+    different in the second) and compares with the package's compiled kinematics.
+    The feedback spots a mirrored x (the angles turn clockwise), a foot placed from
+    the wrong end of the chain, a knee angle left out, and lengths mixed up.
+
+    Parameters
+    ----------
+    swing_foot : callable
+        ``swing_foot(q, l) -> (x, y)`` with q the shape coordinates (5,) [rad] and l the
+        link lengths [l1, ..., l5] [m] (stance shin, stance thigh, swing thigh, swing
+        shin, torso); the stance foot is at the origin.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..model.loader import numeric_model
+    if not callable(swing_foot):
+        return _report(False, f"pass your function itself, swing_foot, not {swing_foot!r}")
+    for l in _LENGTHS_5:
+        m = numeric_model(5, _rabbit_like(l))
+        for q0 in _POSES_5:
+            q = np.array(q0)
+            try:
+                p = swing_foot(q.copy(), list(l))
+            except NotImplementedError:
+                return _report(False, "not implemented yet: write the body of swing_foot")
+            except Exception as err:      # noqa: BLE001 -- the student's code may raise anything
+                return _report(False, f"swing_foot({q0}, {l}) raised "
+                                      f"{type(err).__name__}: {err}")
+            p, bad = _array(p, (2,), "the swing foot")
+            if p is None:
+                return bad
+            pts = m.positions(q)
+            ref = pts[4]
+            if np.allclose(p, ref, atol=1e-9):
+                continue
+            where = f"at q = {q0} with l = {l}"
+            if np.allclose(p, [-ref[0], ref[1]], atol=1e-9):
+                return _report(False, f"x is mirrored {where}: shape angles turn clockwise from "
+                                      "the upward vertical, so a link at angle psi points along "
+                                      "[sin psi, cos psi]")
+            if np.allclose(p, -ref, atol=1e-9):
+                return _report(False, f"the sign is flipped {where}: walk from the stance foot "
+                                      "up to the hip (against the stance links' direction), "
+                                      "then down the swing leg (along its links)")
+            if np.allclose(p, pts[3], atol=1e-9):
+                return _report(False, f"that is the swing knee {where}: add the swing shin, "
+                                      "l4 along psi4 = q3 + q4 + q5")
+            hip = pts[2]
+            err_hip = np.abs(p - ref).max()
+            return _report(False, f"the foot is off by {err_hip:.4f} m {where} (should be "
+                                  f"({ref[0]:.4f}, {ref[1]:.4f})). Check the hip first: it "
+                                  f"should be at ({hip[0]:.4f}, {hip[1]:.4f}); the link "
+                                  "directions are psi = [q1 + q2 + q5, q2 + q5, q3 + q5, "
+                                  "q3 + q4 + q5, q5], each link with its own length")
+    return _report(True, f"right at {len(_POSES_5)} poses and {len(_LENGTHS_5)} sets of link "
+                         "lengths")
 
 
 # -- chapter 2: Lagrange --------------------------------------------------------------
@@ -269,6 +386,217 @@ def check_property_of_C(answer):
     return _report(False, "answer 'C symmetric' or 'Ddot - 2C skew'")
 
 
+def compass_reference(q, dq, p):
+    """The compass gait's D, C and G (Goswami, Thuilot and Espiau 1998).
+
+    Angles from the vertical, q = [theta_ns, theta_s] (swing leg, stance leg), legs of
+    mass m with the mass a from the foot and b from the hip, hip mass m_H; the same
+    model as :func:`~biped_course.sim.compass.compass_gait`.
+
+    Parameters
+    ----------
+    q, dq : array_like, shape (2,)
+        Leg angles [rad] and rates [rad/s].
+    p : dict
+        ``m``, ``m_H`` [kg], ``a``, ``b`` [m] and ``g`` [m/s^2].
+
+    Returns
+    -------
+    D : ndarray, shape (2, 2)
+        Mass matrix [kg m^2].
+    C : ndarray, shape (2, 2)
+        Christoffel Coriolis matrix [kg m^2/s].
+    G : ndarray, shape (2,)
+        Gravity vector [N m].
+    """
+    tn, ts = q
+    dn, ds = dq
+    m, mH, a, b, g = (p[k] for k in ("m", "m_H", "a", "b", "g"))
+    l = a + b
+    c, s = np.cos(ts - tn), np.sin(ts - tn)
+    D = np.array([[m * b * b, -m * l * b * c], [-m * l * b * c, (mH + m) * l * l + m * a * a]])
+    C = np.array([[0.0, m * l * b * s * ds], [-m * l * b * s * dn, 0.0]])
+    G = np.array([m * b * g * np.sin(tn), -(mH * l + m * a + m * l) * g * np.sin(ts)])
+    return D, C, G
+
+
+#: the parameter sets and poses check_compass_D_G tries (hidden tests use others)
+_COMPASS_CASES = (
+    ({"m": 5.0, "m_H": 10.0, "a": 0.5, "b": 0.5, "g": 9.8}, (-0.32, 0.22)),
+    ({"m": 5.0, "m_H": 10.0, "a": 0.5, "b": 0.5, "g": 9.8}, (0.4, -0.1)),
+    ({"m": 2.0, "m_H": 7.0, "a": 0.6, "b": 0.3, "g": 9.81}, (0.25, -0.35)),
+)
+
+
+def check_compass_D_G(compass_D_G):
+    """Chapter 2: the compass gait's mass matrix D and gravity vector G.
+
+    Calls ``compass_D_G(q, p)`` at a few poses and two parameter sets (one with the
+    leg's mass off its middle, a != b) and compares with :func:`compass_reference`.
+    The feedback names the first wrong entry and says what it should contain: the
+    swing leg turning about the hip, the hip and both legs riding on the stance leg,
+    the sign of the coupling, the sign of gravity, a and b swapped.
+
+    Parameters
+    ----------
+    compass_D_G : callable
+        ``compass_D_G(q, p) -> (D, G)`` with q = [theta_ns, theta_s] [rad] and p a dict
+        with ``m``, ``m_H``, ``a``, ``b``, ``g``; D (2, 2) [kg m^2], G (2,) [N m].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(compass_D_G):
+        return _report(False, f"pass your function itself, compass_D_G, not {compass_D_G!r}")
+    for p, q in _COMPASS_CASES:
+        try:
+            out = compass_D_G(np.array(q), dict(p))
+            D_s, G_s = out
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of compass_D_G")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"compass_D_G(q={q}, p={p}) raised {type(err).__name__}: {err}")
+        D_s, bad = _array(D_s, (2, 2), "D")
+        if D_s is None:
+            return bad
+        G_s, bad = _array(G_s, (2,), "G")
+        if G_s is None:
+            return bad
+        D, _, G = compass_reference(q, (0.0, 0.0), p)
+        where = f"at q = {q} with m={p['m']}, m_H={p['m_H']}, a={p['a']}, b={p['b']}"
+        tol = 1e-9 * (1 + np.abs(D).max())
+        if abs(D_s[0, 1] - D_s[1, 0]) > tol:
+            return _report(False, f"D is not symmetric {where}: D[0,1] = {D_s[0, 1]:.4f} but "
+                                  f"D[1,0] = {D_s[1, 0]:.4f}. Read D off K = dq^T D dq / 2 and "
+                                  "split the cross term evenly")
+        if abs(D_s[0, 0] - D[0, 0]) > tol:
+            hint = (" You used a where the swing leg's mass is b from the hip." if
+                    abs(D_s[0, 0] - p["m"] * p["a"] ** 2) < tol else "")
+            return _report(False, f"D[0,0] is {D_s[0, 0]:.4f}, should be {D[0, 0]:.4f} {where}: "
+                                  "with the stance leg held, the swing leg turns about the hip, "
+                                  f"its mass b from the pivot.{hint}")
+        if abs(D_s[0, 1] - D[0, 1]) > tol:
+            hint = (" The sign is flipped: the velocities of hip and swing mass add with "
+                    "-cos(theta_s - theta_ns) (write both velocity vectors out)."
+                    if abs(D_s[0, 1] + D[0, 1]) < tol else
+                    " It is -m l b cos(theta_s - theta_ns): the cross term of the swing "
+                    "mass's speed, the hip's velocity (length l) dotted with the swing "
+                    "leg's turning (length b).")
+            return _report(False, f"D[0,1] is {D_s[0, 1]:.4f}, should be {D[0, 1]:.4f} {where}.{hint}")
+        if abs(D_s[1, 1] - D[1, 1]) > tol:
+            return _report(False, f"D[1,1] is {D_s[1, 1]:.4f}, should be {D[1, 1]:.4f} {where}: "
+                                  "when only the stance leg turns, its own mass circles the foot "
+                                  "at radius a, and the hip mass and the whole swing leg ride on "
+                                  "the hip at radius l = a + b")
+        gtol = 1e-9 * (1 + np.abs(G).max())
+        if np.allclose(G_s, -G, atol=gtol):
+            return _report(False, f"G has the wrong sign {where}: G = dV/dq, and V grows when "
+                                  "a mass rises (g points down)")
+        for i, name in enumerate(("swing", "stance")):
+            if abs(G_s[i] - G[i]) > gtol:
+                return _report(False, f"G[{i}] ({name} leg) is {G_s[i]:.4f}, should be "
+                                      f"{G[i]:.4f} {where}: differentiate V = g * (sum of mass "
+                                      "times height) by this angle; every mass above the "
+                                      "joint counts")
+    return _report(True, "right: D and G agree with the compass-gait model at every pose and "
+                         "both parameter sets (also with a != b)")
+
+
+def _christoffel_reference(D_fun, q, dq, eps=1e-6):
+    """Christoffel C of a numeric mass matrix by central differences (the reference)."""
+    q, dq = np.asarray(q, float), np.asarray(dq, float)
+    n = len(q)
+    dD = np.empty((n, n, n))                   # dD[i] = dD/dq_i
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps
+        dD[i] = (np.asarray(D_fun(q + e)) - np.asarray(D_fun(q - e))) / (2 * eps)
+    # C_kj = sum_i (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) dq_i / 2
+    return 0.5 * (np.einsum("ikj,i->kj", dD, dq) + np.einsum("jki,i->kj", dD, dq)
+                  - np.einsum("kij,i->kj", dD, dq))
+
+
+def check_christoffel(christoffel_C, model=None, states=None):
+    """Chapter 2: C from the Christoffel symbols of a numeric mass matrix.
+
+    Calls ``christoffel_C(D, q, dq)`` with ``D`` the compiled dof-3 model's mass matrix
+    (a function of q only) at a few states and compares with the model's own C (2.33).
+    The feedback tells apart the usual mistakes: C transposed (indices of the
+    Christoffel symbol mixed up), C = Ddot / 2 (skew property true, C dq wrong), a C
+    with the right product C dq but not the Christoffel one, and a finite-difference
+    step too large or too small.
+
+    Parameters
+    ----------
+    christoffel_C : callable
+        ``christoffel_C(D, q, dq) -> C`` with D a callable q -> (n, n) array, q and dq
+        arrays of shape (n,); C (n, n) [kg m^2/s].
+    model : NumericModel, optional
+        The model whose D is handed over and whose C is the reference; None takes the
+        physical dof-3 model (preset ``physical3``).
+    states : sequence of (q, dq), optional
+        The states to test; None takes three fixed random states.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..model.loader import numeric_model
+    from ..model.presets import preset
+    if not callable(christoffel_C):
+        return _report(False, f"pass your function itself, christoffel_C, not {christoffel_C!r}")
+    if model is None:
+        model = numeric_model(3, preset("physical3")["params"])
+    n = model.dof
+    if states is None:
+        rng = np.random.default_rng(20)
+        states = [(rng.uniform(-np.pi, np.pi, n), rng.normal(size=n)) for _ in range(3)]
+    for q, dq in states:
+        q, dq = np.asarray(q, float), np.asarray(dq, float)
+        try:
+            C_s = christoffel_C(model.D, q.copy(), dq.copy())
+        except NotImplementedError:
+            return _report(False, "not implemented yet: write the body of christoffel_C")
+        except Exception as err:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"christoffel_C raised {type(err).__name__}: {err}")
+        C_s, bad = _array(C_s, (n, n), "C")
+        if C_s is None:
+            return bad
+        C = np.asarray(model.C(q, dq))
+        scale = 1 + np.abs(C).max()
+        if np.abs(C_s - C).max() < 1e-6 * scale:
+            continue
+        where = f"at q = {np.round(q, 3)}, dq = {np.round(dq, 3)}"
+        eps = 1e-6
+        Ddot = (np.asarray(model.D(q + eps * dq)) - np.asarray(model.D(q - eps * dq))) / (2 * eps)
+        if np.abs(C_s - C.T).max() < 1e-6 * scale:
+            return _report(False, f"you return C transposed {where}: in C_kj = sum_i c_ijk dq_i "
+                                  "the row k is the equation and j multiplies dq_j; check which "
+                                  "index the minus term dD_ij/dq_k differentiates by")
+        if np.abs(C_s - Ddot / 2).max() < 1e-6 * scale:
+            return _report(False, f"your C is Ddot/2 {where}: Ddot - 2C = 0 is skew, but C dq "
+                                  "misses the term -(1/2) d(dq^T D dq)/dq from dK/dq; use all "
+                                  "three terms of the Christoffel symbol")
+        err = np.abs(C_s - C).max() / scale
+        if err < 1e-2:
+            return _report(False, f"close but not accurate {where} (relative error {err:.1e}): "
+                                  "use central differences (D(q + h e_i) - D(q - h e_i)) / 2h "
+                                  "with h about 1e-6 (a larger h leaves truncation error, "
+                                  "a much smaller one rounding error)")
+        if np.abs(C_s @ dq - C @ dq).max() < 1e-6 * scale:
+            return _report(False, f"C dq is right but C is not the Christoffel matrix {where}: "
+                                  "the equations of motion are fine, but Ddot - 2C is not "
+                                  "skew-symmetric. Split the terms as c_ijk dq_i, not another way")
+        return _report(False, f"C is off {where} (largest error {np.abs(C_s - C).max():.3g}): "
+                              "C_kj = sum_i (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) dq_i / 2, "
+                              "with dD/dq_i from a central difference of D")
+    return _report(True, f"right: your C agrees with the model's at {len(states)} states, so "
+                         "Ddot - 2C is skew-symmetric and an unforced swing conserves energy")
+
+
 # -- chapter 3: impact ----------------------------------------------------------------
 def impact_case():
     """Chapter 3's impact case: a three-link biped just before its swing foot lands.
@@ -292,37 +620,6 @@ def impact_case():
     q = np.array([np.pi + a - 0.2, np.pi - a - 0.2, 0.2])
     dq = np.array([0.8, 0.2, 0.0])
     return m, q, dq
-
-
-def check_post_impact_velocity(dq_plus):
-    """Chapter 3: dq+ (after impact and relabelling) of the chapter's impact case.
-
-    Accepts three velocities and compares them with the model's impact map of
-    :func:`impact_case`; the feedback recognizes the answer before the relabelling
-    (2.72) or the relabelling alone, and recalls the linear system of (2.66).
-
-    Parameters
-    ----------
-    dq_plus : array_like, shape (3,)
-        The student's post-impact velocities [rad/s].
-
-    Returns
-    -------
-    bool
-        True if the answer is right, False otherwise (the verdict is also printed).
-    """
-    m, q, dq = impact_case()
-    dq_plus, bad = _array(dq_plus, (3,), "dq_plus")
-    if dq_plus is None:
-        return bad
-    r = m.impact(q, dq)
-    if np.allclose(dq_plus, r.dq, atol=1e-6):
-        return _report(True, "right: one linear solve of (2.66), then the relabelling (2.72)")
-    if np.allclose(dq_plus, r.dq_extended[:3], atol=1e-6):
-        return _report(False, "that is dq_I+ before the relabelling: apply Q (2.72)")
-    if np.allclose(dq_plus, m.Q @ dq, atol=1e-6):
-        return _report(False, "that is only the relabelling: the impact changes the velocities")
-    return _report(False, "not right: solve [[D_I, -J'], [J, 0]] [dq_I+; F] = [D_I dq_I-; 0]")
 
 
 #: relative tolerance of :func:`check_friction` (exercise 3.2 asks for four significant digits)
@@ -356,71 +653,501 @@ def check_friction(mu):
                          "(give four significant digits: the check accepts 0.1 %)")
 
 
+def impact_cases(which="visible"):
+    """Pre-impact states for exercise 3.2: (model, q, dq) tuples.
+
+    Parameters
+    ----------
+    which : {"visible", "hidden"}
+        "visible": RABBIT (dof 5, ``rabbit`` constants) at three states, seed 3;
+        "hidden": RABBIT at other states (seed 2026) and the three-link biped of
+        :func:`impact_case` at other half angles.
+
+    Returns
+    -------
+    list of tuple
+        ``(model, q, dq)``: the model, the pre-impact pose [rad] (shape
+        coordinates, swing foot ahead) and velocities [rad/s].
+
+    Raises
+    ------
+    DesignError
+        For an unknown ``which``.
+    """
+    from ..gait import build
+    from ..gait.rabbit5 import pose
+    if which not in ("visible", "hidden"):
+        raise DesignError(f"impact_cases: which must be 'visible' or 'hidden', got {which!r}")
+    rng = np.random.default_rng(3 if which == "visible" else 2026)
+    m5 = build("rabbit5").model
+    cases = []
+    for _ in range(3 if which == "visible" else 4):
+        q = m5.Q @ pose(rng.uniform(0.15, 0.35), rng.uniform(0.0, 0.3)) + m5.Pi
+        q[[0, 3]] += rng.uniform(-0.1, 0.1, 2)               # knees slightly bent
+        cases.append((m5, q, rng.normal(size=5) + np.array([1.0, 0, 0, 0, 0])))
+    if which == "hidden":
+        m3, _, _ = impact_case()
+        for a in (0.15, 0.45):
+            q = np.array([np.pi + a - 0.1, np.pi - a - 0.1, 0.1])
+            cases.append((m3, q, rng.normal(size=3)))
+    return cases
+
+
+def check_impact_map(fn, cases=None):
+    """Chapter 3, exercise 3.2: a student's impact map (2.66)-(2.67) with the relabelling.
+
+    Calls ``fn(model, q, dq)`` at the states of :func:`impact_cases` and compares the
+    post-impact pose, velocities and impulse with ``model.impact``; the feedback
+    recognizes a missing relabelling (of q or of dq), the impulse with the wrong
+    sign, the old velocities only relabelled, and the extended velocities returned
+    whole.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(model, q, dq)`` returning ``(q_plus, dq_plus, F)``: the relabelled
+        post-impact pose [rad] and velocities [rad/s], shape (n,), and the
+        impulse [N s], shape (2,).
+    cases : list of tuple, optional
+        ``(model, q, dq)``; the visible cases of :func:`impact_cases` by default.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    cases = impact_cases("visible") if cases is None else cases
+    for model, q, dq in cases:
+        n = len(q)
+        where = f"dof {n}, q = {np.round(q, 3)}"
+        try:
+            out = fn(model, q.copy(), dq.copy())
+            q_plus, dq_plus, F = out
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except (TypeError, ValueError) as e:
+            return _report(False, f"return (q_plus, dq_plus, F), three arrays ({e})")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} ({where})")
+        q_plus, bad = _array(q_plus, (n,), "q_plus")
+        if q_plus is None:
+            return bad
+        F, bad = _array(F, (2,), "F")
+        if F is None:
+            return bad
+        dq_arr = np.asarray(dq_plus, dtype=float) if np.size(dq_plus) == n + 2 else dq_plus
+        if np.size(dq_arr) == n + 2:
+            return _report(False, f"dq_plus has n + 2 = {n + 2} entries: keep the n joint "
+                                  "rates of dq_e+ and relabel them")
+        dq_plus, bad = _array(dq_plus, (n,), "dq_plus")
+        if dq_plus is None:
+            return bad
+        r = model.impact(q, dq)
+        if np.allclose(F, -r.F, atol=1e-8) and not np.allclose(F, r.F, atol=1e-8):
+            return _report(False, f"F has the wrong sign ({where}): (2.66) has -E2' in the "
+                                  "top right block, so the ground pushes up, F_y > 0")
+        if not np.allclose(F, r.F, rtol=1e-8, atol=1e-8):
+            return _report(False, f"F = {np.round(F, 4)} N s, expected {np.round(r.F, 4)} "
+                                  f"({where}): solve [[D_e, -E2'], [E2, 0]] [dq_e+; F] = "
+                                  "[D_e [dq; 0; 0]; 0]")
+        if not _angles_equal(q_plus, r.q, 1e-8):
+            if _angles_equal(q_plus, q, 1e-8):
+                return _report(False, f"q_plus is the old pose: relabel it, Q q + Pi ({where})")
+            return _report(False, f"q_plus is not Q q + Pi ({where})")
+        if np.allclose(dq_plus, r.dq, atol=1e-8):
+            continue
+        if np.allclose(dq_plus, r.dq_extended[:n], atol=1e-8):
+            return _report(False, f"dq_plus is dq_e+ before the relabelling: apply Q (2.72) "
+                                  f"({where})")
+        if np.allclose(dq_plus, model.Q @ dq, atol=1e-8):
+            return _report(False, "that is only the relabelling of dq-: the impact changes "
+                                  "the velocities")
+        return _report(False, f"dq_plus = {np.round(dq_plus, 4)}, expected "
+                              f"{np.round(r.dq, 4)} ({where})")
+    return _report(True, f"right: q+, dq+ and F at all {len(cases)} states")
+
+
+#: the design case of exercise 3.3: torso lean [rad] and pre-impact rates [rad/s]
+STEP_DESIGN = {"lean": 0.2, "dq": (0.6, 1.0, -0.2), "mu": 0.6}
+
+
+def _step_impact(step_length, scale=1.0):
+    """Exercise 3.3: the impact of the three-link biped at one step length.
+
+    The robot of :func:`impact_case` lands with its torso leaning
+    ``STEP_DESIGN["lean"]`` forward and the pre-impact rates ``STEP_DESIGN["dq"]``
+    times ``scale``; its legs are spread so that the feet are ``step_length`` apart.
+
+    Parameters
+    ----------
+    step_length : float
+        Distance between the feet at the impact [m], 0 < step_length < 2 l.
+    scale : float, optional
+        Factor on the pre-impact rates (the speed at the impact).
+
+    Returns
+    -------
+    dict
+        ``friction`` (|F_x / F_y|), ``lift_off`` (the trailing foot's vertical
+        velocity after the impact [m/s]), ``Fy`` [N s] and ``feasible`` (F_y > 0,
+        friction below ``STEP_DESIGN["mu"]`` and lift_off > 0).
+
+    Raises
+    ------
+    DesignError
+        If the step length is not between 0 and twice the leg length.
+    """
+    m, _, _ = impact_case()
+    leg = m.params["l1"]
+    if not 0.0 < step_length < 2 * leg:
+        raise DesignError(f"step_length must lie in (0, {2 * leg}) m, got {step_length!r}")
+    a, lean = np.arcsin(step_length / (2 * leg)), STEP_DESIGN["lean"]
+    r = m.impact([np.pi + a - lean, np.pi - a - lean, lean], scale * np.asarray(STEP_DESIGN["dq"]))
+    fr, up = r.friction_ratio, r.dq_extended[-1]
+    return {"friction": fr, "lift_off": up, "Fy": r.F[1],
+            "feasible": bool(r.F[1] > 0 and fr < STEP_DESIGN["mu"] and up > 0)}
+
+
+def _feasible_step_range(points=400):
+    """Exercise 3.3's answer, by a grid and bisection: the feasible step lengths [m].
+
+    Parameters
+    ----------
+    points : int, optional
+        Grid points over (0, 2 l) before the bisection of each end.
+
+    Returns
+    -------
+    tuple of float
+        (L_min, L_max) [m], the ends of the interval of feasible step lengths.
+
+    Raises
+    ------
+    DesignError
+        If no step length is feasible.
+    """
+    Ls = np.linspace(0.01, 1.6, points)
+    ok = np.array([_step_impact(L)["feasible"] for L in Ls])
+    if not ok.any():
+        raise DesignError("no feasible step length for STEP_DESIGN")
+    i, j = np.flatnonzero(ok)[[0, -1]]
+
+    def edge(lo, hi):                  # lo feasible, hi not
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if _step_impact(mid)["feasible"] else (lo, mid)
+        return lo
+    return edge(Ls[i], Ls[i - 1]) if i > 0 else Ls[0], edge(Ls[j], Ls[j + 1])
+
+
+def check_step_range(L_range, coverage=0.9):
+    """Chapter 3, exercise 3.3: a range of step lengths whose impacts are feasible.
+
+    Accepts (L_min, L_max) [m] and tests the impacts of ``_step_impact``
+    on 41 step lengths across it: every one must need friction below 0.6, push
+    up and lift the trailing foot off; the range must also cover ``coverage`` of
+    the whole feasible interval.  The feedback names the first failing step length
+    and which condition fails, or how much of the interval is missing.
+
+    Parameters
+    ----------
+    L_range : array_like, shape (2,)
+        The student's (L_min, L_max) [m].
+    coverage : float, optional
+        The fraction of the feasible interval's width the range must cover.
+
+    Returns
+    -------
+    bool
+        True if the range is right, False otherwise (the verdict is also printed).
+    """
+    L, bad = _array(L_range, (2,), "L_range")
+    if L is None:
+        return bad
+    lo, hi = L
+    if not 0 < lo < hi < 2.0:
+        return _report(False, f"give 0 < L_min < L_max < 2 m (twice the leg), got {list(L)}; "
+                              "step lengths are in metres, not half angles in radians")
+    a_lo, a_hi = _feasible_step_range()
+    if np.allclose([lo, hi], np.arcsin(np.array([a_lo, a_hi]) / 2), atol=0.02):
+        return _report(False, "those look like half angles between the legs [rad]: the "
+                              "exercise asks for the distance between the feet, 2 l sin(a) [m]")
+    for Lk in np.linspace(lo, hi, 41):
+        s = _step_impact(Lk)
+        if s["feasible"]:
+            continue
+        why = []
+        if s["friction"] >= STEP_DESIGN["mu"]:
+            why.append(f"needs friction {s['friction']:.3f} >= 0.6")
+        if s["lift_off"] <= 0:
+            why.append(f"pushes the trailing foot into the ground ({s['lift_off']:.3f} m/s)")
+        return _report(False, f"at L = {Lk:.3f} m the impact {' and '.join(why)}: shrink "
+                              "the range")
+    a, b = a_lo, a_hi
+    if hi - lo < coverage * (b - a):
+        return _report(False, f"every step in the range is feasible, but it covers only "
+                              f"{100 * (hi - lo) / (b - a):.0f} % of the feasible interval "
+                              f"(at least {100 * coverage:.0f} %): widen it at both ends")
+    return _report(True, f"right: feasible from {lo:.3f} m to {hi:.3f} m "
+                         f"({100 * (hi - lo) / (b - a):.0f} % of the interval)")
+
+
 # -- chapter 4: Lie derivatives ------------------------------------------------------
-def check_relative_degree(r):
-    """Chapter 4: relative degree of x1' = x2, x2' = x3, x3' = u with y = x1.
+def _lie_cases():
+    """The small systems of the visible checks 4.1 and 4.2: (h, f, g, x, r)."""
+    import sympy as sp
+    x1, x2, x3 = sp.symbols("x1:4")
+    th, w = sp.symbols("theta omega")
+    X3, X2 = sp.Matrix([x1, x2, x3]), sp.Matrix([th, w])
+    chain = sp.Matrix([x2, x3, 0]), sp.Matrix([0, 0, 1])
+    pend = sp.Matrix([w, -sp.sin(th)]), sp.Matrix([0, 1])
+    trig = sp.Matrix([x2, -x1]), sp.Matrix([sp.sin(x2)**2 + sp.cos(x2)**2 - 1, 1])
+    X12 = sp.Matrix([x1, x2])
+    return [(x1, *chain, X3, 3), (x2, *chain, X3, 2), (th, *pend, X2, 2),
+            (w, *pend, X2, 1), (sp.sin(th), *pend, X2, 2), (x1, *trig, X12, 2), (x1**2 + x2, *trig, X12, 1),
+            (x1, sp.Matrix([x1, 0]), sp.Matrix([0, 1]), X12, None)]
 
-    Accepts a whole number and compares it with 3; the feedback says whether it is
-    too small or too large and how to find it (differentiate y until u appears).
+
+def _as_scalar_expr(value, name):
+    """A sympy scalar from a scalar or a 1 x 1 matrix, or None after a message."""
+    import sympy as sp
+    if isinstance(value, sp.MatrixBase):
+        if value.shape != (1, 1):
+            _report(False, f"{name} returned a {value.shape[0]} x {value.shape[1]} matrix: "
+                           "for a scalar h, L_f h is one expression (sum the products)")
+            return None
+        value = value[0, 0]
+    try:
+        return sp.sympify(value)
+    except (sp.SympifyError, TypeError):
+        _report(False, f"{name} must return a sympy expression, got {value!r}")
+        return None
+
+
+def check_lie_derivative(fn):
+    """Chapter 4, exercise 4.1: a student's Lie derivative L_f h = (dh/dx) f (2.98).
+
+    Calls ``fn(h, f, x)`` on the small systems of the chapter (the chain of
+    integrators, the pendulum, a system whose terms cancel) and compares the result
+    with the definition; the feedback recognizes the gradient without f, the product
+    with g instead of f, and a result that is not a scalar.
 
     Parameters
     ----------
-    r : int
-        The student's relative degree.
+    fn : callable
+        ``fn(h, f, x)``: h a sympy expression, f and x sympy column matrices of
+        length n; returns L_f h as a sympy expression.
 
     Returns
     -------
     bool
-        True if the answer is right, False otherwise (the verdict is also printed).
+        True if every case is right, False otherwise (the verdict is also printed).
     """
-    r, bad = _scalar(r, "r", int)
-    if r is None:
-        return bad
-    if r == 3:
-        return _report(True, "right: y''' = u is the first derivative that sees u")
-    return _report(False, f"differentiate y until u appears: L_g h = 0, L_g L_f h = 0, ... "
-                          f"({r} is {'too small' if r < 3 else 'too large'})")
+    import sympy as sp
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    for h, f, g, x, _ in _lie_cases():
+        try:
+            got = _as_scalar_expr(fn(h, f, x), "your function")
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} "
+                                  f"for h = {h}, f = {list(f)}")
+        if got is None:
+            return False
+        ref = sum(sp.diff(h, xi) * fi for xi, fi in zip(x, f))
+        if sp.simplify(got - ref) == 0:
+            continue
+        if sp.simplify(got - sum(sp.diff(h, xi) for xi in x)) == 0:
+            return _report(False, f"for h = {h} you summed dh/dx_i without multiplying "
+                                  "each by f_i")
+        if sp.simplify(got - sum(sp.diff(h, xi) * gi for xi, gi in zip(x, g))) == 0:
+            return _report(False, f"for h = {h} that is L_g h: use the drift f, not g")
+        return _report(False, f"for h = {h}, f = {list(f)}: expected {sp.simplify(ref)}, "
+                              f"got {got} (L_f h = sum_i dh/dx_i f_i)")
+    return _report(True, "right: L_f h is the gradient of h times f, on every test system")
 
 
-def check_decoupling_matrix(A, q=None):
-    """Chapter 4: the thesis's decoupling matrix L_g L_f h at an initial pose.
+def check_relative_degree_fn(fn):
+    """Chapter 4, exercise 4.2: a student's relative degree of a single-input system.
 
-    The decoupling matrix at the linearity check's initial pose (thesis model and
-    constants, outputs (2.113)).  Accepts a 2 x 2 matrix and compares it with the
-    controller's to within 1e-8; the feedback spots swapped rows or recalls
-    L_g L_f h = (dh/dq) D^-1 B.
+    Calls ``fn(h, f, g, x)`` on the chapter's small systems and compares the result
+    with the smallest r for which L_g L_f^(r-1) h is not identically zero (None
+    when there is none up to the state dimension); the feedback names the failing
+    system and recognizes a missing ``simplify`` (a term that vanishes only after
+    sin^2 + cos^2 = 1) and an answer off by one.
 
     Parameters
     ----------
-    A : array_like, shape (2, 2)
-        The student's decoupling matrix.
-    q : array_like, shape (3,), optional
-        The pose [rad] in shape coordinates; None takes the thesis's initial pose
-        moved onto the outputs' zero set (``pose_on_outputs``).
+    fn : callable
+        ``fn(h, f, g, x)``: h a sympy expression, f, g and x sympy columns of
+        length n; returns the relative degree as an int, or None.
 
     Returns
     -------
     bool
-        True if the answer is right, False otherwise (the verdict is also printed).
+        True if every case is right, False otherwise (the verdict is also printed).
     """
-    from ..control.controller import Controller, pose_on_outputs
+    import sympy as sp
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    for h, f, g, x, r in _lie_cases():
+        try:
+            got = fn(h, f, g, x)
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} for h = {h}")
+        case = f"h = {h}, f = {list(f)}, g = {list(g)}"
+        if r is None:
+            if got is not None:
+                return _report(False, f"{case}: u never reaches y (L_g L_f^k h = 0 for every "
+                                      f"k < n), so return None, not {got!r}")
+            continue
+        if got is None or isinstance(got, bool) or not isinstance(got, (int, np.integer)):
+            return _report(False, f"{case}: return a whole number, got {got!r}")
+        if got == r:
+            continue
+        if got < r and any(t.has(sp.sin) for t in g):
+            return _report(False, f"{case}: L_g L_f^{got - 1} h only looks nonzero: simplify "
+                                  "it before testing (sin^2 + cos^2 - 1 = 0)")
+        return _report(False, f"{case}: expected {r}, got {got} (off by {got - r}: r is the "
+                              "number of derivatives of y until u appears, counting from 1)")
+    return _report(True, "right on every test system, including the one without a relative "
+                         "degree")
+
+
+def io_cases(which="visible"):
+    """States for exercise 4.3: (model, outputs, q, dq, v) tuples.
+
+    Parameters
+    ----------
+    which : {"visible", "hidden"}
+        "visible": the thesis dof-3 model with its outputs (2.113) and walk3's
+        Bezier constraints, seed 4; "hidden": other seeds, the physical dof-3
+        convention and RABBIT (dof 5).
+
+    Returns
+    -------
+    list of tuple
+        ``(model, outputs, q, dq, v)``; q, dq [rad, rad/s], v [rad/s^2].
+
+    Raises
+    ------
+    DesignError
+        For an unknown ``which``.
+    """
+    from ..gait import build
     from ..model.loader import numeric_model
-    from ..control.outputs import thesis_outputs
     from ..model.presets import preset
-    A, bad = _array(A, (2, 2), "A")
-    if A is None:
-        return bad
-    th = preset("thesis3")
-    m = numeric_model(3, th["params"], convention="thesis")
-    out = thesis_outputs(3)
-    q = pose_on_outputs(out, th["q0"]) if q is None else q
-    ref = Controller(m, out, np.zeros((2, 4))).lie(q, np.zeros(3))[2]
-    if np.allclose(A, ref, atol=1e-8):
-        return _report(True, "right: dh/dq D^-1 B, from one linear solve")
-    if np.allclose(A, ref[::-1], atol=1e-8):
-        return _report(False, "the rows are swapped: y1 is the torso q3, y2 the swing leg q2")
-    return _report(False, "L_g L_f h = (dh/dq) D^-1 B: solve D X = B, then take the rows of "
-                          "q3 and q2")
+    from ..control.outputs import thesis_outputs
+    if which == "visible":
+        th = preset("thesis3")
+        setups = [(numeric_model(3, th["params"], convention="thesis"), thesis_outputs(3))]
+        w = build("walk3")
+        setups.append((w.model, w.outputs))
+        seed = 4
+    elif which == "hidden":
+        setups = [(numeric_model(3, preset("physical3")["params"]), thesis_outputs(3))]
+        for name in ("walk3", "rabbit5"):
+            w = build(name)
+            setups.append((w.model, w.outputs))
+        seed = 2026
+    else:
+        raise DesignError(f"io_cases: which must be 'visible' or 'hidden', got {which!r}")
+    rng = np.random.default_rng(seed)
+    cases = []
+    for model, out in setups:
+        n = len(model.B)
+        for _ in range(3):
+            q = np.pi * np.ones(n) + rng.uniform(-0.4, 0.4, n)
+            q[-1] = rng.uniform(-0.3, 0.3)
+            cases.append((model, out, q, rng.normal(size=n), rng.normal(size=out.m) * 3))
+    return cases
+
+
+def yddot(model, outputs, q, dq, u):
+    """The outputs' accelerations y'' = H q'' + (dH/dt) dq under the torques u.
+
+    Parameters
+    ----------
+    model : NumericModel
+        The swing-phase model.
+    outputs : OutputFamily
+        The outputs y = h(q).
+    q, dq : array_like, shape (n,)
+        The state [rad, rad/s].
+    u : array_like, shape (m,)
+        The torques [N m].
+
+    Returns
+    -------
+    ndarray, shape (m,)
+        y'' [rad/s^2].
+    """
+    _, _, H, curv = outputs.evaluate(q, dq)
+    return H @ model.accel(q, dq, u) + curv
+
+
+def check_io_law(fn, cases=None):
+    """Chapter 4, exercise 4.3: a student's input-output linearizing law (2.107).
+
+    Calls ``fn(model, outputs, q, dq, v)`` at the states of :func:`io_cases` and
+    checks that the torques give y'' = v through the model's own dynamics, to 1e-8;
+    the feedback recognizes a law without L_f^2 h, one without the curvature
+    (dH/dt) dq, and the sign of L_f^2 h.
+
+    Parameters
+    ----------
+    fn : callable
+        ``fn(model, outputs, q, dq, v)`` returning the torques u, shape (m,) [N m].
+    cases : list of tuple, optional
+        ``(model, outputs, q, dq, v)``; the visible cases of :func:`io_cases` by default.
+
+    Returns
+    -------
+    bool
+        True if y'' = v at every state, False otherwise (the verdict is also printed).
+    """
+    from ..control.controller import Controller
+    if not callable(fn):
+        return _report(False, f"pass your function itself, not {fn!r}")
+    cases = io_cases("visible") if cases is None else cases
+    for model, out, q, dq, v in cases:
+        where = f"{len(q)}-link model, outputs {type(out).__name__}, q = {np.round(q, 3)}"
+        try:
+            u = fn(model, out, q.copy(), dq.copy(), v.copy())
+        except NotImplementedError:
+            return _report(False, "the function is not written yet (it raises "
+                                  "NotImplementedError)")
+        except Exception as e:                      # noqa: BLE001 -- the student's code
+            return _report(False, f"your function raised {type(e).__name__}: {e} ({where})")
+        u, bad = _array(u, (out.m,), "u")
+        if u is None:
+            return bad
+        err = yddot(model, out, q, dq, u) - v
+        if np.abs(err).max() < 1e-8 * (1 + np.abs(v).max()):
+            continue
+        _, _, A, Lf2 = Controller(model, out, np.zeros((out.m, 2 * out.m))).lie(q, dq)
+        curv = out.evaluate(q, dq)[3]
+        guesses = {"v - L_f^2 h is missing L_f^2 h: u = A^-1 v cancels nothing":
+                   np.linalg.solve(A, v),
+                   "the sign of L_f^2 h: u = A^-1 (v - L_f^2 h), not A^-1 (v + L_f^2 h)":
+                   np.linalg.solve(A, v + Lf2),
+                   "L_f^2 h misses the curvature (dH/dt) dq (the 4th value of "
+                   "outputs.evaluate)": np.linalg.solve(A, v - (Lf2 - curv))}
+        for hint, guess in guesses.items():
+            if np.allclose(u, guess, rtol=1e-6, atol=1e-8):
+                return _report(False, f"{hint} ({where})")
+        return _report(False, f"y'' - v = {np.round(err, 4)} at {where}: build A = H D^-1 B "
+                              "and L_f^2 h = curvature - H D^-1 (C dq + G), then solve")
+    return _report(True, f"right: y'' = v at all {len(cases)} states")
 
 
 # -- chapter 5: LQR -------------------------------------------------------------------
