@@ -166,6 +166,144 @@ def test_zero_dynamics_checks(capsys):
     assert "post-impact" in capsys.readouterr().out
 
 
+# -- chapter 10: the exercises of the nbgrader source -----------------------------------
+def _reaction_momentum(model, q, dq, ddq):
+    """A right answer to 10.1: the second difference of the centres of mass."""
+    h = 1e-4
+    com = lambda t: model.com(q + t * dq + 0.5 * t * t * ddq)      # noqa: E731
+    W = np.array([0.0, model.total_mass * model.params["g"]])
+    return model.masses @ ((com(h) - 2 * com(0.0) + com(-h)) / h ** 2) + W
+
+
+def test_chapter_10_ground_reaction_function(capsys):
+    from biped_course.model.forces import ground_reaction
+    assert ex.check_ground_reaction_function(_reaction_momentum)
+    m, q, dq, u = ex.reaction_case()
+    rng = np.random.default_rng(3)
+    more = [(m, q + rng.uniform(-0.2, 0.2, 5), rng.uniform(-1, 1, 5), rng.uniform(-5, 5, 5))]
+    assert ex.check_ground_reaction_function(_reaction_momentum, states=more)
+    capsys.readouterr()
+    W = lambda mod: np.array([0.0, mod.total_mass * mod.params["g"]])     # noqa: E731
+    wrong = [
+        (lambda mod, *s: _reaction_momentum(mod, *s) - W(mod), "carries the weight"),
+        (lambda mod, *s: -_reaction_momentum(mod, *s), "sign"),
+        (lambda mod, *s: W(mod), "weight alone"),
+        (lambda mod, q, dq, ddq: (ground_reaction(mod, q, dq, ddq) - W(mod)) / mod.total_mass
+         + W(mod), "own mass"),
+        (lambda mod, q, dq, ddq: _reaction_momentum(mod, q, dq, 0 * ddq), "not right"),
+        (lambda *a: None, "shape"),
+        (lambda *a: 1 / 0, "ZeroDivisionError"),
+        ("F", "must be a function"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_ground_reaction_function(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def _contact_ok(f, mu):
+    def cone(F):
+        F = np.asarray(F, float).reshape(-1, 2)
+        return bool(np.all((F[:, 1] > 0) & (np.abs(F[:, 0]) <= mu * F[:, 1])))
+    return cone(f["F"]) and cone(f["impulses"]) and bool(np.all(f["liftoff"] > 0))
+
+
+def test_chapter_10_contact_verdict(capsys):
+    assert ex.check_contact_verdict(_contact_ok)
+    for desc, f, mu, verdict in ex.contact_cases():
+        assert ex.contact_ok_reference(f, mu) is verdict, desc
+    capsys.readouterr()
+    ratio_only = lambda f, mu: bool(np.all(np.abs(f["F"][:, 0] / f["F"][:, 1]) <= mu)    # noqa
+                                    and np.all(np.abs(f["impulses"][:, 0] / f["impulses"][:, 1])
+                                               <= mu) and np.all(f["liftoff"] > 0))
+    no_abs = lambda f, mu: bool(np.all(f["F"][:, 0] <= mu * f["F"][:, 1])       # noqa: E731
+                                and np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0))
+    no_impulse = lambda f, mu: bool(np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0)  # noqa
+                                    and np.all(np.abs(f["F"][:, 0]) <= mu * f["F"][:, 1]))
+    for fn, hint in ((ratio_only, "pulls"), (no_abs, "backward"), (no_impulse, "impulse"),
+                     (lambda f, mu: True, "slides"), (lambda f, mu: "yes", "True or False")):
+        assert ex.check_contact_verdict(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def test_chapter_10_friction_design(capsys):
+    f = ex.walk_forces_of(ex.FRICTION_GAIT, ex.FRICTION_STEPS)
+    need = f["mu_needed"]
+    assert ex.check_friction_design(need + 1e-4, _contact_ok)
+    capsys.readouterr()
+    for mu, hint in ((need - 1e-3, "look higher"), (need + 0.01, "look lower"),
+                     (0.45, "look higher"), (0.0, "look higher"), ("wet", "number")):
+        assert ex.check_friction_design(mu) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_friction_design(need + 1e-4, lambda f, mu: False) is False
+    assert "your contact_ok" in capsys.readouterr().out
+
+
+# -- chapter 9: the exercises of the nbgrader source ------------------------------------
+def _mass_and_cog(params, q):
+    import biped_course as bc
+    m = np.array([params[f"m{i}"] for i in range(1, 6)], float)
+    return m.sum(), m @ bc.numeric_model(5, params).com(q) / m.sum()
+
+
+def test_chapter_9_mass_and_cog(capsys):
+    import biped_course as bc
+    base = bc.preset("rabbit")["params"]
+    other = dict(base, m5=20.0, l2=0.5, c2=0.2)
+    q = np.array(bc.preset("rabbit")["q0"], float) + 0.1
+    assert ex.check_mass_and_cog(_mass_and_cog, cases=[(other, q)])
+    capsys.readouterr()
+    rabbit_only = lambda p, q: _mass_and_cog(base, q)                       # noqa: E731
+    wrong = [
+        (lambda p, q: (_mass_and_cog(p, q)[0] - p["m5"], _mass_and_cog(p, q)[1]), "weigh"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       _mass_and_cog(p, q)[0] * _mass_and_cog(p, q)[1]), "divide"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       bc.numeric_model(5, p).com(q).mean(axis=0)), "mean of the links"),
+        (lambda p, q: 32.0, "two things"),
+        (lambda p, q: (32.0, [0.0, 0.0]), "not right"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_mass_and_cog(fn) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_mass_and_cog(rabbit_only, cases=[(other, q)]) is False
+    assert "case 1" in capsys.readouterr().out
+
+
+def test_chapter_9_knee_design(capsys):
+    from biped_course.errors import DesignError
+    lo, hi = 0.2, 0.9
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if ex.mid_swing_clearance(mid) >= ex.KNEE_CLEARANCE else (mid, hi)
+    assert 0.5 < hi < 0.65
+    assert ex.check_knee_design(hi)
+    capsys.readouterr()
+    for k, hint in ((hi - 0.005, "bend more"), (hi + 0.05, "lower"), (0.32, "bend more"),
+                    (0.0, "look between"), (3.0, "look between"), ("bent", "number")):
+        assert ex.check_knee_design(k) is False
+        assert hint in capsys.readouterr().out
+    with pytest.raises(DesignError, match="knee_peak"):
+        ex.knee_outputs(-0.1)
+
+
+def test_chapter_9_torque_limit(capsys):
+    from biped_course import gait
+    w = gait.build(ex.TORQUE_GAIT)
+    walks = lambda U: w.with_(u_max=U).walk(ex.TORQUE_STEPS, w.gait["q0"],          # noqa
+                                            w.gait["dq0"]).n_steps == ex.TORQUE_STEPS
+    lo, hi = 5.0, 200.0
+    while hi - lo > 0.25:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if walks(mid) else (mid, hi)
+    assert ex.check_rabbit_torque_limit(hi)
+    capsys.readouterr()
+    for u, hint in ((lo - 0.5, "raise the limit"), (hi + 3.0, "lower"),
+                    (gait.peak_torque(w.walk(ex.TORQUE_STEPS, w.gait["q0"], w.gait["dq0"])),
+                     "lower")):
+        assert ex.check_rabbit_torque_limit(u) is False
+        assert hint in capsys.readouterr().out
+
+
 # -- chapter 2: the compass gait's D and G, the Christoffel C ------------------------------
 def _compass_right(q, p):
     D, _, G = ex.compass_reference(q, (0.0, 0.0), p)

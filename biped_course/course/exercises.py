@@ -1480,6 +1480,193 @@ def check_knee_clearance(knee_peak):
     return _report(False, f"the foot dips {-1000 * low:.1f} mm under the ground: bend the knee more")
 
 
+def check_mass_and_cog(mass_and_cog, cases=None):
+    """Chapter 9: a function for a five-link robot's total mass and centre of mass.
+
+    Calls ``mass_and_cog(params, q)`` on the RABBIT preset at its mid-stance pose (and
+    on ``cases``, if given) and compares with the compiled model's ``total_mass`` and
+    ``cog(q)`` to within 1e-9 kg and 1e-9 m; the feedback recognizes a sum without
+    the division by the total mass, an unweighted mean of the links' centres, and a
+    total mass that leaves links out.
+
+    Parameters
+    ----------
+    mass_and_cog : callable
+        The student's function ``(params, q) -> (M, [x, y])``: the total mass [kg] and
+        the centre of mass [m], in the stance-foot frame.
+    cases : list of tuple, optional
+        More ``(params, q)`` cases to try.
+
+    Returns
+    -------
+    bool
+        True if the function is right on every case, False otherwise (the verdict is
+        also printed).
+    """
+    from ..model.loader import numeric_model
+    from ..model.presets import RABBIT
+    todo = [(dict(RABBIT["params"]), np.array(RABBIT["q0"], float))] + list(cases or [])
+    for k, (params, q) in enumerate(todo):
+        got, bad = _call(mass_and_cog, "mass_and_cog", dict(params), np.array(q, float))
+        if bad is not None:
+            return bad
+        try:
+            M, c = got
+        except (TypeError, ValueError):
+            return _report(False, f"mass_and_cog must return two things, (M, [x, y]), "
+                                  f"got {got!r}")
+        M, bad = _scalar(M, "M")
+        if M is None:
+            return bad
+        c, bad = _array(c, (2,), "the centre of mass")
+        if c is None:
+            return bad
+        m = numeric_model(5, params)
+        where = "RABBIT" if k == 0 else f"case {k}"
+        if abs(M - m.total_mass) > 1e-9:
+            links = ", ".join(f"m{i}" for i in range(1, 6))
+            return _report(False, f"{where}: M = {M:g} kg, but the five links ({links}) "
+                                  f"weigh {m.total_mass:g} kg together")
+        ref = m.cog(q)
+        links = m.com(q)
+        if np.abs(c - ref).max() < 1e-9:
+            continue
+        if np.abs(c - ref * m.total_mass).max() < 1e-6:
+            return _report(False, f"{where}: that is sum_i m_i c_i: divide by the total mass")
+        if np.abs(c - links.mean(axis=0)).max() < 1e-6:
+            return _report(False, f"{where}: that is the mean of the links' centres: weight "
+                                  "each by its mass")
+        return _report(False, f"{where}: the centre of mass is {np.round(c, 4)} m, not "
+                              "right: c = sum_i m_i c_i / M, c_i the rows of model.com(q)")
+    return _report(True, f"right on {len(todo)} robot(s)")
+
+
+def knee_outputs(knee_peak):
+    """``rabbit5``'s virtual constraints with the swing knee's profile scaled to a peak.
+
+    The Bezier coefficients of the swing knee's output are scaled so that the largest
+    is ``knee_peak``; the rest of the gait is unchanged (step angle and torso 0.25 rad).
+
+    Parameters
+    ----------
+    knee_peak : float
+        The peak swing-knee bend [rad].
+
+    Returns
+    -------
+    VirtualConstraints
+        The outputs, for :func:`biped_course.gait.clearance`.
+
+    Raises
+    ------
+    DesignError
+        For a peak that is not a positive, finite number.
+    """
+    from ..errors import DesignError
+    from ..gait import spec
+    try:
+        k = float(knee_peak)
+    except (TypeError, ValueError):
+        raise DesignError(f"knee_peak = {knee_peak!r}: must be a number [rad]") from None
+    if not (np.isfinite(k) and k > 0):
+        raise DesignError(f"knee_peak = {knee_peak!r}: must be a positive, finite bend [rad]")
+    out = spec("rabbit5").outputs(step_angle=0.25, torso=0.25)
+    out.alpha[2] = out.alpha[2] / out.alpha[2].max() * k
+    return out
+
+
+#: exercise 9.2: the clearance asked for [m], the part of the swing, the samples of s
+KNEE_CLEARANCE, KNEE_MID, KNEE_SAMPLES = 0.01, (0.25, 0.75), 201
+
+
+def mid_swing_clearance(knee_peak, samples=KNEE_SAMPLES):
+    """The lowest swing-foot height over the middle half of the swing, for a knee peak.
+
+    Parameters
+    ----------
+    knee_peak : float
+        The peak swing-knee bend [rad] (:func:`knee_outputs`).
+    samples : int, optional
+        Number of values of s in [0, 1].
+
+    Returns
+    -------
+    float
+        The lowest foot height [m] for s in :data:`KNEE_MID`.
+
+    Raises
+    ------
+    DesignError
+        For a peak that is not a positive, finite number.
+    """
+    from ..gait import clearance
+    from ..model.loader import numeric_model
+    _, prof = clearance(numeric_model(5), knee_outputs(knee_peak), -np.inf, samples=samples)
+    s, y = prof[:, 0], prof[:, 2]
+    return float(y[(s >= KNEE_MID[0]) & (s <= KNEE_MID[1])].min())
+
+
+def check_knee_design(knee_peak, tol=0.01):
+    """Chapter 9: the smallest peak knee bend that keeps the swing foot 1 cm up mid-swing.
+
+    The foot must stay at least :data:`KNEE_CLEARANCE` above the floor over the middle
+    half of the swing with ``knee_peak``, and dip below it with ``knee_peak - tol``;
+    the feedback gives the clearance in mm and says whether to bend more or less.
+
+    Parameters
+    ----------
+    knee_peak : float
+        The student's peak swing-knee bend [rad].
+    tol : float, optional
+        How close to the smallest bend the answer must be [rad].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    k, bad = _scalar(knee_peak, "knee_peak")
+    if k is None:
+        return bad
+    if k <= tol or k > 1.5:
+        return _report(False, f"knee_peak = {k:g} rad: look between {tol:g} and 1.5 rad")
+    low = mid_swing_clearance(k)
+    goal = 1000 * KNEE_CLEARANCE
+    if low < KNEE_CLEARANCE:
+        return _report(False, f"with a peak of {k:g} rad the foot comes down to "
+                              f"{1000 * low:.1f} mm mid-swing, under {goal:g} mm: bend more")
+    below = mid_swing_clearance(k - tol)
+    if below >= KNEE_CLEARANCE:
+        return _report(False, f"{k - tol:g} rad still keeps {1000 * below:.1f} mm: the "
+                              "smallest bend is lower")
+    return _report(True, f"right: {k:.3f} rad keeps {1000 * low:.1f} mm, {k - tol:.3f} rad "
+                         f"only {1000 * below:.1f} mm")
+
+
+#: exercise 9.3: the gait, the steps it must walk and the answer's tolerance [N m]
+TORQUE_GAIT, TORQUE_STEPS, TORQUE_TOL = "rabbit5", 10, 1.0
+
+
+def check_rabbit_torque_limit(u_limit):
+    """Chapter 9: the smallest torque limit at which rabbit5 still walks.
+
+    :func:`check_torque_limit` for :data:`TORQUE_GAIT`: it must walk
+    :data:`TORQUE_STEPS` steps with every motor saturated at ``u_limit`` and fall
+    with ``u_limit - TORQUE_TOL``.
+
+    Parameters
+    ----------
+    u_limit : float
+        The student's torque limit [N m].
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    return check_torque_limit(u_limit, TORQUE_GAIT, TORQUE_STEPS, TORQUE_TOL)
+
+
 # -- chapter 10: is the gait physically possible? ---------------------------------------
 def reaction_case():
     """Chapter 10's ground-reaction case: RABBIT early in a step, motors working.
@@ -1590,6 +1777,248 @@ def check_needed_friction(mu, gait_name="rabbit5_v100", steps=6):
                               "the larger")
     return _report(False, f"walk {gait_name} {steps} steps, then take the largest |F_x/F_y| "
                           "of the swing phases and of the impacts (analysis.walk_forces)")
+
+
+#: exercise 10.3's gait and walk: an optimized gait the chapter does not walk
+FRICTION_GAIT, FRICTION_STEPS = "rabbit5_v100", 4
+
+_WALK_FORCES = {}
+
+
+def walk_forces_of(gait_name, steps):
+    """The contact forces of a registered gait's walk, walked once and kept.
+
+    Parameters
+    ----------
+    gait_name : str
+        The registered gait.
+    steps : int
+        Number of steps to walk.
+
+    Returns
+    -------
+    dict
+        What :func:`biped_course.sim.analysis.walk_forces` returns for the walk.
+    """
+    key = (gait_name, int(steps))
+    if key not in _WALK_FORCES:
+        from ..gait import walk
+        from ..sim.analysis import walk_forces
+        _WALK_FORCES[key] = walk_forces(walk(gait_name, int(steps), progress=False))
+    return _WALK_FORCES[key]
+
+
+def _call(fn, name, *args):
+    """(result, None), or (None, False) after reporting what the student's function raised."""
+    if not callable(fn):
+        return None, _report(False, f"{name} must be a function, got {fn!r}")
+    try:
+        return fn(*args), None
+    except NotImplementedError:
+        return None, _report(False, f"{name} is not implemented yet")
+    except Exception as e:                  # noqa: BLE001 -- the student's code, any error
+        return None, _report(False, f"{name} raised {type(e).__name__}: {e}")
+
+
+def check_ground_reaction_function(ground_reaction_fn, states=None):
+    """Chapter 10: a function for the ground's force on the stance foot, F = m a_com + [0, m g].
+
+    Calls ``ground_reaction_fn(model, q, dq, ddq)`` on :func:`reaction_case` (and on
+    ``states``, if given) and compares with the extended model's pin force
+    (:func:`biped_course.model.forces.ground_reaction`) to within 0.02 N; the
+    feedback recognizes a force without the weight, with the wrong sign, the weight
+    alone, or a centre of mass without the link masses.
+
+    Parameters
+    ----------
+    ground_reaction_fn : callable
+        The student's function ``(model, q, dq, ddq) -> [F_x, F_y]`` [N].
+    states : list of tuple, optional
+        More ``(model, q, dq, ddq)`` cases to try.
+
+    Returns
+    -------
+    bool
+        True if the function is right on every case, False otherwise (the verdict is
+        also printed).
+    """
+    from ..model.forces import ground_reaction
+    m, q, dq, u = reaction_case()
+    cases = [(m, q, dq, m.accel(q, dq, u))] + list(states or [])
+    for k, (mod, qk, dqk, ddqk) in enumerate(cases):
+        F, bad = _call(ground_reaction_fn, "ground_reaction", mod, np.array(qk, float),
+                       np.array(dqk, float), np.array(ddqk, float))
+        if bad is not None:
+            return bad
+        F, bad = _array(F, (2,), "F")
+        if F is None:
+            return bad
+        ref = ground_reaction(mod, qk, dqk, ddqk)
+        W = np.array([0.0, mod.total_mass * mod.params["g"]])
+        close = lambda a: np.abs(F - a).max() < 2e-2       # noqa: E731
+        where = "the exercise's case" if k == 0 else f"case {k}"
+        if close(ref):
+            continue
+        if close(ref - W):
+            return _report(False, f"{where}: that is m a_com alone: the ground also carries "
+                                  "the weight, F = m a_com + [0, m g]")
+        if close(-ref):
+            return _report(False, f"{where}: the sign: F is the force of the ground on the "
+                                  "foot (F_y > 0 pushes up)")
+        if close(W):
+            return _report(False, f"{where}: that is the weight alone: add the rate of "
+                                  "change of the momentum, sum_i m_i a_ci")
+        if close((ref - W) / mod.total_mass * len(mod.masses) + W) or \
+                close((ref - W) / mod.total_mass + W):
+            return _report(False, f"{where}: weight each link's acceleration by its own "
+                                  "mass, sum_i m_i a_ci (model.masses)")
+        return _report(False, f"{where}: F = {np.round(F, 3)} N is not right: "
+                              "F = sum_i m_i a_ci + [0, m g], a_ci the second time "
+                              "derivative of model.com along q + t dq + t^2/2 ddq")
+    return _report(True, f"right on {len(cases)} state(s): F = sum_i m_i a_ci + [0, m g]")
+
+
+def contact_ok_reference(f, mu):
+    """Whether a walk keeps its contact with the floor: the verdict of exercise 10.2.
+
+    The ground pushes (F_y > 0) and the force lies in the friction cone,
+    |F_x| <= mu F_y (2.64), at every sample and for every impact impulse, and the
+    trailing foot lifts off (a positive upward velocity) after every impact.
+
+    Parameters
+    ----------
+    f : dict
+        What :func:`biped_course.sim.analysis.walk_forces` returns (``F``,
+        ``impulses``, ``liftoff``).
+    mu : float
+        The friction coefficient.
+
+    Returns
+    -------
+    bool
+        True if every contact condition holds.
+    """
+    def cone(F):
+        F = np.atleast_2d(np.asarray(F, float)).reshape(-1, 2)
+        return bool(np.all((F[:, 1] > 0) & (np.abs(F[:, 0]) <= mu * F[:, 1])))
+    return cone(f["F"]) and cone(f["impulses"]) and bool(np.all(np.asarray(f["liftoff"]) > 0))
+
+
+def contact_cases():
+    """Small made-up walks for exercise 10.2, each with the verdict the cone gives.
+
+    Returns
+    -------
+    list of tuple
+        ``(description, forces, mu, verdict)``; ``forces`` has the keys ``F``
+        (N, 2), ``impulses`` (k, 2) and ``liftoff`` (k,) of
+        :func:`biped_course.sim.analysis.walk_forces`.
+    """
+    good_F = np.array([[10.0, 300.0], [-50.0, 250.0], [80.0, 320.0]])
+    good_I = np.array([[-6.0, 15.0], [-7.0, 16.0]])
+    lift = np.array([0.4, 0.5])
+    def f(F=good_F, imp=good_I, lo=lift):        # noqa: E306
+        return {"F": np.array(F, float), "impulses": np.array(imp, float),
+                "liftoff": np.array(lo, float)}
+    return [
+        ("a walk inside the cone", f(), 0.6, True),
+        ("a sample that slides forward, |F_x| > mu F_y", f(F=[[10, 300], [200, 250]]), 0.6,
+         False),
+        ("a sample that slides backward, F_x < -mu F_y", f(F=[[10, 300], [-200, 250]]), 0.6,
+         False),
+        ("a pin that pulls, F_y < 0, with a small F_x", f(F=[[10, 300], [1.0, -20]]), 0.6,
+         False),
+        ("an impact impulse outside the cone", f(imp=[[-6, 15], [-12, 16]]), 0.6, False),
+        ("an impulse that pulls", f(imp=[[-6, 15], [0.5, -1]]), 0.6, False),
+        ("a trailing foot that does not lift off", f(lo=[0.4, -0.1]), 0.6, False),
+        ("the same walk on a floor of mu = 0.2", f(), 0.2, False),
+    ]
+
+
+def check_contact_verdict(contact_ok, cases=None):
+    """Chapter 10: a verdict on a walk's contact, the friction cone and lift-off.
+
+    Calls ``contact_ok(forces, mu)`` on small made-up walks (:func:`contact_cases`)
+    and on the contact forces of a real walk at two friction coefficients, and
+    compares with :func:`contact_ok_reference`; the feedback names the first case the
+    verdict gets wrong.
+
+    Parameters
+    ----------
+    contact_ok : callable
+        The student's function ``(forces, mu) -> bool``.
+    cases : list of tuple, optional
+        Other ``(description, forces, mu)`` cases to try instead.
+
+    Returns
+    -------
+    bool
+        True if every verdict is right, False otherwise (the verdict is also printed).
+    """
+    if cases is None:
+        real = walk_forces_of("rabbit5", 2)
+        cases = [c[:3] for c in contact_cases()]
+        cases += [("rabbit5's walk on mu = 1", real, 1.0), ("rabbit5's walk on mu = 0.3",
+                                                             real, 0.3)]
+    for what, f, mu in cases:
+        v, bad = _call(contact_ok, "contact_ok", f, mu)
+        if bad is not None:
+            return bad
+        if not isinstance(v, (bool, np.bool_)):
+            return _report(False, f"contact_ok must return True or False, got {v!r}")
+        ref = contact_ok_reference(f, mu)
+        if bool(v) != ref:
+            return _report(False, f"{what}: the verdict is {bool(v)}, it should be {ref}")
+    return _report(True, f"right on {len(cases)} walks")
+
+
+def check_friction_design(mu_min, contact_ok=None, gait_name=None, steps=None, tol=2e-3):
+    """Chapter 10: the smallest friction coefficient on which a gait keeps its contact.
+
+    The contact conditions (:func:`contact_ok_reference`) must hold on ``mu_min`` and
+    fail on ``mu_min - tol``.  The feedback says whether to look higher or lower, and
+    whether the student's own ``contact_ok`` disagrees at the answer.
+
+    Parameters
+    ----------
+    mu_min : float
+        The student's friction coefficient (dimensionless).
+    contact_ok : callable, optional
+        The student's verdict of exercise 10.2, to compare.
+    gait_name : str, optional
+        The registered gait; default :data:`FRICTION_GAIT`.
+    steps : int, optional
+        Steps of its walk; default :data:`FRICTION_STEPS`.
+    tol : float, optional
+        How close to the smallest coefficient the answer must be.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    gait_name = gait_name or FRICTION_GAIT
+    steps = steps or FRICTION_STEPS
+    v, bad = _scalar(mu_min, "mu_min")
+    if v is None:
+        return bad
+    if v <= tol:
+        return _report(False, f"mu_min = {v:g}: a floor without friction holds no walk, "
+                              "look higher")
+    f = walk_forces_of(gait_name, steps)
+    if not contact_ok_reference(f, v):
+        return _report(False, f"on mu = {v:g} {gait_name} slips or loses contact: look higher")
+    if contact_ok_reference(f, v - tol):
+        return _report(False, f"{gait_name} still holds on mu = {v - tol:g}: look lower")
+    if contact_ok is not None:
+        mine, bad = _call(contact_ok, "contact_ok", f, v)
+        if bad is not None:
+            return bad
+        if not mine:
+            return _report(False, f"your contact_ok says {gait_name} fails on mu = {v:g}, "
+                                  "but it holds: check exercise 10.2")
+    return _report(True, f"right: {gait_name} holds on mu = {v:.3f} and slips on "
+                         f"mu = {v - tol:.3f}")
 
 
 # -- chapter 11: dashboard ------------------------------------------------------------------
