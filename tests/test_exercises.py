@@ -160,3 +160,98 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+# -- chapter 7 (graded exercises 7.1-7.3) ---------------------------------------------
+def _fd_stability(P, x_star, eps=1e-6):
+    x = np.atleast_1d(np.asarray(x_star, float))
+    n = len(x)
+    J = np.empty((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps * max(1.0, abs(x[i]))
+        J[:, i] = (np.atleast_1d(P(x + e)) - np.atleast_1d(P(x - e))) / (2 * e[i])
+    rho = float(np.abs(np.linalg.eigvals(J)).max())
+    return rho, bool(rho < 1)
+
+
+def _newton(P, w0, tol=1e-12, max_iter=30, h=1e-6, minus_one=True):
+    w = float(w0)
+    for _ in range(max_iter):
+        F = P(w) - w
+        if abs(F) < tol:
+            break
+        w = w - F / ((P(w + h) - P(w - h)) / (2 * h) - (1.0 if minus_one else 0.0))
+    return w
+
+
+def test_chapter_7_fd_stability_check(capsys):
+    """7.1: the right Jacobian passes on seen and unseen maps; real parts, the Jacobian of
+    P - x, a wrong verdict and an unimplemented stub are named."""
+    from biped_course.sim.hybrid import jacobian
+    assert ex.check_fd_stability(_fd_stability)
+    assert ex.check_fd_stability(_fd_stability, hidden=True)
+    capsys.readouterr()
+
+    def real_part(P, x):
+        r = float(np.abs(np.linalg.eigvals(jacobian(P, x)).real).max())
+        return r, r < 1
+    assert not ex.check_fd_stability(real_part)
+    assert "MODULUS" in capsys.readouterr().out
+
+    def minus_identity(P, x):
+        r = float(np.abs(np.linalg.eigvals(jacobian(P, x) - np.eye(len(x)))).max())
+        return r, r < 1
+    assert not ex.check_fd_stability(minus_identity)
+    assert "P(x) - x" in capsys.readouterr().out
+    assert not ex.check_fd_stability(lambda P, x: (_fd_stability(P, x)[0], True))
+    assert "verdict" in capsys.readouterr().out
+
+    def stub(P, x):
+        raise NotImplementedError()
+    assert not ex.check_fd_stability(stub)
+    assert "not implemented" in capsys.readouterr().out
+
+
+def test_chapter_7_newton_check(capsys):
+    """7.2: Newton passes; plain iteration, the missing -1, the start returned are named."""
+    assert ex.check_newton_fixed_point(_newton)
+    assert ex.check_newton_fixed_point(_newton, hidden=True)
+    capsys.readouterr()
+
+    def iterate(P, w0):
+        w = w0
+        for _ in range(200):
+            w = P(w)
+        return w
+    assert not ex.check_newton_fixed_point(iterate)
+    assert "plain iteration" in capsys.readouterr().out
+    assert not ex.check_newton_fixed_point(lambda P, w0: _newton(P, w0, minus_one=False))
+    assert "P'(w) - 1" in capsys.readouterr().out
+    assert not ex.check_newton_fixed_point(lambda P, w0: w0)
+    assert "returned the start" in capsys.readouterr().out
+    # plain iteration cannot find the unstable fixed point of the hidden map
+    name, P, w0, w_star = ex.newton_cases(hidden=True)[-1]
+    assert abs(_newton(P, w0) - w_star) < 1e-10
+
+
+def test_chapter_7_wheel_slope_check(capsys):
+    """7.3: the slope for 1.2 m/s passes, confirmed by the simulated wheel; the rate taken
+    for the speed, too shallow a slope and degrees are named."""
+    from scipy.optimize import brentq
+    from biped_course.sim import poincare, rimless
+    a = rimless.half_angle(8)
+    s = brentq(lambda x: ex.rimless_speed(a, x) - ex.EXERCISE_7_3_SPEED, 0.08, 0.38)
+    assert ex.check_wheel_slope(s)
+    fp = poincare.fixed_point(rimless.rimless_wheel(a, s), [rimless.section_angle(a, s), 2.0])
+    assert abs(fp.speed - ex.EXERCISE_7_3_SPEED) < 1e-6
+    capsys.readouterr()
+    s_rate = brentq(lambda x: rimless.fixed_point(a, x) - ex.EXERCISE_7_3_SPEED, 0.08, 0.38)
+    assert not ex.check_wheel_slope(s_rate)
+    assert "RATE" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(0.08)
+    assert "steepen" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(np.degrees(s))
+    assert "degrees" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(0.01)
+    assert "no rolling gait" in capsys.readouterr().out

@@ -598,6 +598,310 @@ def check_compass_period(T):
                          "find the fixed point with poincare.fixed_point and read .period")
 
 
+# -- chapter 7 (graded): finite differences, Newton, a wheel designed for a speed ---------
+def _henon(a, b):
+    """The Henon map x -> (1 - a x1^2 + x2, b x1) and one of its fixed points."""
+    x1 = (-(1 - b) + np.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+
+    def P(x):
+        x = np.asarray(x, float)
+        return np.array([1 - a * x[0] ** 2 + x[1], b * x[0]])
+    J = np.array([[-2 * a * x1, 1.0], [b, 0.0]])
+    return P, np.array([x1, b * x1]), J
+
+
+def stability_cases(hidden=False):
+    """The maps of exercise 7.1: ``[(name, P, x_star, J), ...]`` with the exact Jacobian.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: the cases the check shows the student (a linear map with a complex pair
+        just outside the unit circle, and a contracting Henon map).  True: other maps
+        (a different Henon map, an unstable one, a 3-d map with a real eigenvalue
+        below -1, and the rimless wheel's closed-form return map).
+
+    Returns
+    -------
+    list of tuple
+        ``(name, P, x_star, J)``: a label, the map ``P(x) -> ndarray``, the fixed
+        point and dP/dx there.
+    """
+    cases = []
+    if not hidden:
+        A = np.array([[0.4, -0.95], [0.95, 0.4]])
+        b = np.array([0.3, -0.2])
+        xs = np.linalg.solve(np.eye(2) - A, b)
+        cases.append(("linear map with eigenvalues 0.4 +- 0.95i", lambda x: A @ np.asarray(x, float) + b, xs, A))
+        P, xs, J = _henon(0.2, 0.3)
+        cases.append(("Henon map a=0.2, b=0.3", P, xs, J))
+        return cases
+    P, xs, J = _henon(0.35, -0.4)
+    cases.append(("Henon map a=0.35, b=-0.4", P, xs, J))
+    P, xs, J = _henon(1.4, 0.3)
+    cases.append(("Henon map a=1.4, b=0.3 (chaotic)", P, xs, J))
+    A3 = np.array([[-0.6, 0.5, 0.0], [0.4, -0.3, 0.2], [0.1, 0.0, 0.5]])
+    c = np.array([0.1, 0.0, -0.1])
+
+    def P3(x):
+        x = np.asarray(x, float)
+        return A3 @ x + c + 0.2 * np.sin(x - xs3)
+    xs3 = np.linalg.solve(np.eye(3) - A3, c)
+    cases.append(("3-d map", P3, xs3, A3 + 0.2 * np.eye(3)))
+    from ..sim import rimless
+    a, s = np.pi / 10, 0.12
+    w = rimless.fixed_point(a, s)
+    cases.append(("rimless wheel, 10 spokes, slope 0.12",
+                  lambda x: np.atleast_1d(rimless.return_map(float(np.asarray(x).ravel()[0]), a, s)),
+                  np.array([w]), np.array([[rimless.map_slope(w, a, s)]])))
+    return cases
+
+
+def check_fd_stability(fd_stability, hidden=False):
+    """Chapter 7: the student's finite-difference stability verdict of a map.
+
+    Calls ``fd_stability(P, x_star)`` on the maps of :func:`stability_cases` and
+    compares the returned spectral radius with that of the exact Jacobian (to 1e-5
+    relative) and the verdict with rho < 1; the feedback recognizes the real part
+    taken for the modulus, the Jacobian of P(x) - x, and a verdict that contradicts
+    the radius.
+
+    Parameters
+    ----------
+    fd_stability : callable
+        ``fd_stability(P, x_star) -> (rho, stable)``.
+    hidden : bool, optional
+        Use the cases the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(fd_stability):
+        return _report(False, f"fd_stability must be a function, got {fd_stability!r}")
+    for name, P, xs, J in stability_cases(hidden):
+        try:
+            out = fd_stability(P, np.array(xs, float))
+            rho, stable = out
+            rho = float(rho)
+        except NotImplementedError:
+            return _report(False, "fd_stability is not implemented yet")
+        except Exception as e:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"fd_stability raised {type(e).__name__}: {e} on the {name}; "
+                                  "it must return a pair (rho, stable)")
+        ev = np.linalg.eigvals(J)
+        ref = float(np.abs(ev).max())
+        if not np.isfinite(rho) or abs(rho - ref) > 1e-5 * max(1.0, ref):
+            if abs(rho - np.abs(ev.real).max()) < 1e-5 or abs(rho - ev.real.max()) < 1e-5:
+                return _report(False, f"{name}: rho = {rho:.5f} is the largest real part; the "
+                                      "spectral radius is the largest MODULUS |lambda| "
+                                      "(np.abs of the complex eigenvalues)")
+            if abs(rho - np.abs(np.linalg.eigvals(J - np.eye(len(xs)))).max()) < 1e-5:
+                return _report(False, f"{name}: you differentiated P(x) - x; stability is "
+                                      "decided by the eigenvalues of dP/dx itself")
+            return _report(False, f"{name}: rho = {rho:.6g}, but the spectral radius of dP/dx "
+                                  f"at x* is {ref:.6g}; column i of the Jacobian is "
+                                  "(P(x* + h e_i) - P(x* - h e_i)) / (2 h)")
+        if not isinstance(stable, (bool, np.bool_)) or bool(stable) != (ref < 1):
+            return _report(False, f"{name}: rho = {rho:.4f} is right but the verdict "
+                                  f"{stable!r} is not: stable means rho < 1 (a bool)")
+    return _report(True, "right: your finite-difference Jacobian gives every spectral radius "
+                         "and verdict")
+
+
+def _counting(P):
+    calls = [0]
+
+    def Pc(w):
+        calls[0] += 1
+        return P(w)
+    return Pc, calls
+
+
+def newton_cases(hidden=False):
+    """The maps of exercise 7.2: ``[(name, P, w0, w_star), ...]``.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: two rimless wheels (8 spokes on the slope 0.08 rad, 6 spokes on
+        0.3 rad).  True: wheels the student has not seen (other spoke counts, slopes,
+        leg lengths), started far from the fixed point, and a scalar map whose fixed
+        point is unstable (slope 2.5), which plain iteration of P cannot find.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, P, w0, w_star)``: a label, the scalar map, the start and the exact
+        fixed point.
+    """
+    from ..sim import rimless
+    wheels = ([(8, 0.08, 1.0, 2.0), (6, 0.3, 1.0, 2.5)] if not hidden else
+              [(10, 0.1, 1.0, 3.0), (5, 0.5, 0.8, 2.5), (12, 0.05, 1.3, 2.5), (7, 0.2, 1.0, 1.0)])
+    cases = []
+    for n, s, l, w0 in wheels:
+        a = rimless.half_angle(n)
+        w_star = rimless.fixed_point(a, s, l)
+        if w0 <= rimless.minimum_speed(a, s, l):
+            w0 = 1.05 * w_star
+        cases.append((f"rimless wheel, {n} spokes, slope {s} rad, l = {l} m",
+                      (lambda w, a=a, s=s, l=l: rimless.return_map(w, a, s, l)), w0, w_star))
+    if hidden:
+        cases.append(("map P(w) = 2.5 w - 1.5 + 0.1 (w - 1)^2 (fixed point 1, slope 2.5)",
+                      lambda w: 2.5 * w - 1.5 + 0.1 * (w - 1) ** 2, 1.4, 1.0))
+    return cases
+
+
+def check_newton_fixed_point(newton_fixed_point, hidden=False):
+    """Chapter 7: the student's Newton iteration on P(w) - w.
+
+    Calls ``newton_fixed_point(P, w0)`` on the maps of :func:`newton_cases` and
+    compares the result with the exact fixed point (to 1e-8); it also counts the
+    calls to P (at most 60: Newton converges in a handful of iterations, three calls
+    each).  The feedback recognizes the untouched start, a single application of P,
+    plain iteration w <- P(w) (too many calls, or lost on an unstable fixed point)
+    and the derivative P' used instead of P' - 1.
+
+    Parameters
+    ----------
+    newton_fixed_point : callable
+        ``newton_fixed_point(P, w0) -> float``.
+    hidden : bool, optional
+        Use the cases the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(newton_fixed_point):
+        return _report(False, f"newton_fixed_point must be a function, got {newton_fixed_point!r}")
+    for name, P, w0, w_star in newton_cases(hidden):
+        Pc, calls = _counting(P)
+        try:
+            w = float(np.asarray(newton_fixed_point(Pc, w0)).ravel()[0])
+        except NotImplementedError:
+            return _report(False, "newton_fixed_point is not implemented yet")
+        except Exception as e:          # noqa: BLE001
+            return _report(False, f"newton_fixed_point raised {type(e).__name__}: {e} on the "
+                                  f"{name} (start {w0})")
+        if np.isfinite(w) and abs(w - w_star) < 1e-8:
+            if calls[0] > 60:
+                return _report(False, f"{name}: right, but P was called {calls[0]} times; "
+                                      "that is plain iteration w <- P(w), not Newton on "
+                                      "F(w) = P(w) - w")
+            continue
+        if np.isfinite(w) and abs(w - w0) < 1e-12:
+            return _report(False, f"{name}: you returned the start {w0}; iterate "
+                                  "w <- w - F(w) / F'(w) until |F(w)| < tol")
+        if np.isfinite(w) and abs(w - P(w0)) < 1e-12:
+            return _report(False, f"{name}: that is P(w0), one step of the map, not its "
+                                  "fixed point")
+
+        def wrong_newton(w=w0):
+            h = 1e-6
+            for _ in range(50):
+                d = (P(w + h) - P(w - h)) / (2 * h)
+                w = w - (P(w) - w) / d
+            return w
+        with np.errstate(all="ignore"):
+            try:
+                ww = wrong_newton()
+            except Exception:           # noqa: BLE001
+                ww = np.nan
+        if np.isfinite(w) and np.isfinite(ww) and abs(w - ww) < 1e-6:
+            return _report(False, f"{name}: the derivative of F(w) = P(w) - w is P'(w) - 1, "
+                                  "not P'(w)")
+        return _report(False, f"{name}: got {w!r}, the fixed point is {w_star:.10f} (start "
+                              f"{w0}); Newton's step is w <- w - F(w) / F'(w) with F(w) = P(w) - w "
+                              "and F'(w) = P'(w) - 1 from a central difference; it converges "
+                              "here (on an unstable fixed point too, where w <- P(w) does not)")
+    return _report(True, "right: Newton finds every fixed point, stable or not, in a few "
+                         "iterations")
+
+
+#: the goal of exercise 7.3: the 8-spoke wheel's average speed [m/s]
+EXERCISE_7_3_SPEED = 1.2
+
+
+def rimless_speed(alpha, gamma, l=1.0, g=9.81):
+    """The average speed of the rimless wheel's rolling gait: 2 l sin(alpha) / T(omega*).
+
+    Parameters
+    ----------
+    alpha : float
+        Half the angle between neighbouring spokes [rad].
+    gamma : float
+        Slope [rad].
+    l : float, optional
+        Spoke length [m].
+    g : float, optional
+        Gravity [m/s^2].
+
+    Returns
+    -------
+    float
+        Step length / step time at the fixed point [m/s].
+
+    Raises
+    ------
+    ModelError
+        For bad parameters.
+    NoImpactError
+        When the wheel has no rolling gait on this slope.
+    """
+    from ..sim import rimless
+    w = rimless.fixed_point(alpha, gamma, l, g)
+    return 2 * l * np.sin(alpha) / rimless.step_time(w, alpha, gamma, l, g)
+
+
+def check_wheel_slope(gamma, speed=EXERCISE_7_3_SPEED, tol=0.01):
+    """Chapter 7: a slope on which the 8-spoke wheel rolls at a target average speed.
+
+    Accepts a slope [rad] and compares the average speed of the wheel's rolling gait
+    (step length 2 l sin(alpha) over the step time at omega*) with the target, to
+    ``tol`` relative; the feedback recognizes degrees, a slope too shallow for a
+    gait, and omega* = target (the rate taken for the speed).
+
+    Parameters
+    ----------
+    gamma : float
+        The student's slope [rad].
+    speed : float, optional
+        The target speed [m/s].
+    tol : float, optional
+        Relative tolerance on the speed.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..errors import BipedCourseError
+    from ..sim import rimless
+    v, bad = _scalar(gamma, "gamma")
+    if v is None:
+        return bad
+    a = rimless.half_angle(8)
+    if v >= a:
+        return _report(False, f"gamma = {v} rad is not below alpha = pi/8 = {a:.4f} rad"
+                              + (" (is it in degrees? use radians)" if v > 1 else ""))
+    try:
+        vs = rimless_speed(a, v)
+    except BipedCourseError as e:
+        return _report(False, f"gamma = {v} rad has no rolling gait: {e}")
+    if abs(vs - speed) <= tol * speed:
+        return _report(True, f"right: on {v:.4f} rad the wheel rolls at {vs:.4f} m/s "
+                             f"(omega* = {rimless.fixed_point(a, v):.4f} rad/s)")
+    if abs(rimless.fixed_point(a, v) - speed) < 0.02 * speed:
+        return _report(False, f"on {v:.4f} rad omega* = {speed} rad/s, the post-impact RATE; the "
+                              f"goal is the average SPEED step length / step time, here {vs:.4f} m/s")
+    return _report(False, f"on {v:.4f} rad the wheel rolls at {vs:.4f} m/s, "
+                          f"{'too slow: steepen' if vs < speed else 'too fast: flatten'} the "
+                          f"slope (the goal is {speed} m/s within {100 * tol:.0f} %)")
+
+
 # -- chapter 8: zero dynamics -----------------------------------------------------------
 #: the design of exercises 8.1 and 8.2: walk3_hzd's constraints at another step angle
 EXERCISE_8_DESIGN = {"step_angle": 0.26, "torso": 0.3, "lead": 0.05}
