@@ -255,3 +255,66 @@ def test_chapter_7_wheel_slope_check(capsys):
     assert "degrees" in capsys.readouterr().out
     assert not ex.check_wheel_slope(0.01)
     assert "no rolling gait" in capsys.readouterr().out
+
+
+# -- chapter 8 (graded exercises 8.1-8.3) ---------------------------------------------
+def _bezier(alpha, s, factor=True):
+    from math import comb
+    alpha = np.asarray(alpha, float)
+    M = alpha.shape[1] - 1
+    k = np.arange(M + 1)
+    b = alpha @ (np.array([comb(M, j) for j in k], float) * s**k * (1 - s)**(M - k))
+    k1 = np.arange(M)
+    b1 = np.array([comb(M - 1, j) for j in k1], float) * s**k1 * (1 - s)**(M - 1 - k1)
+    return b, (M if factor else 1) * (np.diff(alpha, axis=1) @ b1)
+
+
+def test_chapter_8_bezier_check(capsys):
+    """8.1: the right polynomial passes; missing binomials, factor M and s <-> 1 - s are named."""
+    assert ex.check_bezier(_bezier)
+    assert ex.check_bezier(_bezier, hidden=True)
+    capsys.readouterr()
+    assert not ex.check_bezier(lambda a, s: _bezier(a, s, factor=False))
+    assert "factor M" in capsys.readouterr().out
+    assert not ex.check_bezier(lambda a, s: _bezier(a, 1 - s))
+    assert "swapped" in capsys.readouterr().out
+
+    def no_binomials(a, s):
+        a = np.asarray(a, float)
+        k = np.arange(a.shape[1])
+        return a @ (s**k * (1 - s)**(a.shape[1] - 1 - k)), _bezier(a, s)[1]
+    assert not ex.check_bezier(no_binomials)
+    assert "binomial" in capsys.readouterr().out
+
+
+def _dz(model, out, row=None):
+    from biped_course.control import hzd
+    imp = hzd.surface_impact(model, out)
+    r = model.dof - 1 if row is None else row
+    return float(((model.D(imp["q_plus"])[r] @ imp["dq_plus"])
+                  / (model.D(imp["q_minus"])[r] @ imp["dq_minus"])) ** 2)
+
+
+def test_chapter_8_delta_zero_check(capsys):
+    """8.2: sigma from the last row passes (also for RABBIT); unsquared, inverted, row 0 named."""
+    assert ex.check_delta_zero_fn(_dz)
+    assert ex.check_delta_zero_fn(_dz, hidden=True)
+    capsys.readouterr()
+    assert not ex.check_delta_zero_fn(lambda m, o: np.sqrt(_dz(m, o)))
+    assert "square it" in capsys.readouterr().out
+    assert not ex.check_delta_zero_fn(lambda m, o: 1 / _dz(m, o))
+    assert "inverted" in capsys.readouterr().out
+    assert not ex.check_delta_zero_fn(lambda m, o: _dz(m, o, row=0))
+    assert "LAST row" in capsys.readouterr().out
+
+
+def test_chapter_8_design_check(capsys):
+    """8.3: a design below 0.69 that walks passes; walk3_hzd's own and a design without
+    an orbit are refused with the reason."""
+    assert ex.check_hzd_design((0.32, 0.3, 0.1), steps=6)
+    capsys.readouterr()
+    assert not ex.check_hzd_design((0.3, 0.3, 0.05), steps=6)
+    assert "not below 0.69" in capsys.readouterr().out
+    assert not ex.check_hzd_design((0.35, 0.3, 0.05), steps=6)
+    assert "no periodic orbit" in capsys.readouterr().out
+    assert not ex.check_hzd_design("fast")
