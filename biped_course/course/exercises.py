@@ -1325,6 +1325,310 @@ def check_compass_period(T):
                          "find the fixed point with poincare.fixed_point and read .period")
 
 
+# -- chapter 7 (graded): finite differences, Newton, a wheel designed for a speed ---------
+def _henon(a, b):
+    """The Henon map x -> (1 - a x1^2 + x2, b x1) and one of its fixed points."""
+    x1 = (-(1 - b) + np.sqrt((1 - b) ** 2 + 4 * a)) / (2 * a)
+
+    def P(x):
+        x = np.asarray(x, float)
+        return np.array([1 - a * x[0] ** 2 + x[1], b * x[0]])
+    J = np.array([[-2 * a * x1, 1.0], [b, 0.0]])
+    return P, np.array([x1, b * x1]), J
+
+
+def stability_cases(hidden=False):
+    """The maps of exercise 7.1: ``[(name, P, x_star, J), ...]`` with the exact Jacobian.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: the cases the check shows the student (a linear map with a complex pair
+        just outside the unit circle, and a contracting Henon map).  True: other maps
+        (a different Henon map, an unstable one, a 3-d map with a real eigenvalue
+        below -1, and the rimless wheel's closed-form return map).
+
+    Returns
+    -------
+    list of tuple
+        ``(name, P, x_star, J)``: a label, the map ``P(x) -> ndarray``, the fixed
+        point and dP/dx there.
+    """
+    cases = []
+    if not hidden:
+        A = np.array([[0.4, -0.95], [0.95, 0.4]])
+        b = np.array([0.3, -0.2])
+        xs = np.linalg.solve(np.eye(2) - A, b)
+        cases.append(("linear map with eigenvalues 0.4 +- 0.95i", lambda x: A @ np.asarray(x, float) + b, xs, A))
+        P, xs, J = _henon(0.2, 0.3)
+        cases.append(("Henon map a=0.2, b=0.3", P, xs, J))
+        return cases
+    P, xs, J = _henon(0.35, -0.4)
+    cases.append(("Henon map a=0.35, b=-0.4", P, xs, J))
+    P, xs, J = _henon(1.4, 0.3)
+    cases.append(("Henon map a=1.4, b=0.3 (chaotic)", P, xs, J))
+    A3 = np.array([[-0.6, 0.5, 0.0], [0.4, -0.3, 0.2], [0.1, 0.0, 0.5]])
+    c = np.array([0.1, 0.0, -0.1])
+
+    def P3(x):
+        x = np.asarray(x, float)
+        return A3 @ x + c + 0.2 * np.sin(x - xs3)
+    xs3 = np.linalg.solve(np.eye(3) - A3, c)
+    cases.append(("3-d map", P3, xs3, A3 + 0.2 * np.eye(3)))
+    from ..sim import rimless
+    a, s = np.pi / 10, 0.12
+    w = rimless.fixed_point(a, s)
+    cases.append(("rimless wheel, 10 spokes, slope 0.12",
+                  lambda x: np.atleast_1d(rimless.return_map(float(np.asarray(x).ravel()[0]), a, s)),
+                  np.array([w]), np.array([[rimless.map_slope(w, a, s)]])))
+    return cases
+
+
+def check_fd_stability(fd_stability, hidden=False):
+    """Chapter 7: the student's finite-difference stability verdict of a map.
+
+    Calls ``fd_stability(P, x_star)`` on the maps of :func:`stability_cases` and
+    compares the returned spectral radius with that of the exact Jacobian (to 1e-5
+    relative) and the verdict with rho < 1; the feedback recognizes the real part
+    taken for the modulus, the Jacobian of P(x) - x, and a verdict that contradicts
+    the radius.
+
+    Parameters
+    ----------
+    fd_stability : callable
+        ``fd_stability(P, x_star) -> (rho, stable)``.
+    hidden : bool, optional
+        Use the cases the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(fd_stability):
+        return _report(False, f"fd_stability must be a function, got {fd_stability!r}")
+    for name, P, xs, J in stability_cases(hidden):
+        try:
+            out = fd_stability(P, np.array(xs, float))
+            rho, stable = out
+            rho = float(rho)
+        except NotImplementedError:
+            return _report(False, "fd_stability is not implemented yet")
+        except Exception as e:          # noqa: BLE001 -- the student's code may raise anything
+            return _report(False, f"fd_stability raised {type(e).__name__}: {e} on the {name}; "
+                                  "it must return a pair (rho, stable)")
+        ev = np.linalg.eigvals(J)
+        ref = float(np.abs(ev).max())
+        if not np.isfinite(rho) or abs(rho - ref) > 1e-5 * max(1.0, ref):
+            if abs(rho - np.abs(ev.real).max()) < 1e-5 or abs(rho - ev.real.max()) < 1e-5:
+                return _report(False, f"{name}: rho = {rho:.5f} is the largest real part; the "
+                                      "spectral radius is the largest MODULUS |lambda| "
+                                      "(np.abs of the complex eigenvalues)")
+            if abs(rho - np.abs(np.linalg.eigvals(J - np.eye(len(xs)))).max()) < 1e-5:
+                return _report(False, f"{name}: you differentiated P(x) - x; stability is "
+                                      "decided by the eigenvalues of dP/dx itself")
+            return _report(False, f"{name}: rho = {rho:.6g}, but the spectral radius of dP/dx "
+                                  f"at x* is {ref:.6g}; column i of the Jacobian is "
+                                  "(P(x* + h e_i) - P(x* - h e_i)) / (2 h)")
+        if not isinstance(stable, (bool, np.bool_)) or bool(stable) != (ref < 1):
+            return _report(False, f"{name}: rho = {rho:.4f} is right but the verdict "
+                                  f"{stable!r} is not: stable means rho < 1 (a bool)")
+    return _report(True, "right: your finite-difference Jacobian gives every spectral radius "
+                         "and verdict")
+
+
+def _counting(P):
+    calls = [0]
+
+    def Pc(w):
+        calls[0] += 1
+        return P(w)
+    return Pc, calls
+
+
+def newton_cases(hidden=False):
+    """The maps of exercise 7.2: ``[(name, P, w0, w_star), ...]``.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: two rimless wheels (8 spokes on the slope 0.08 rad, 6 spokes on
+        0.3 rad).  True: wheels the student has not seen (other spoke counts, slopes,
+        leg lengths), started far from the fixed point, and a scalar map whose fixed
+        point is unstable (slope 2.5), which plain iteration of P cannot find.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, P, w0, w_star)``: a label, the scalar map, the start and the exact
+        fixed point.
+    """
+    from ..sim import rimless
+    wheels = ([(8, 0.08, 1.0, 2.0), (6, 0.3, 1.0, 2.5)] if not hidden else
+              [(10, 0.1, 1.0, 3.0), (5, 0.5, 0.8, 2.5), (12, 0.05, 1.3, 2.5), (7, 0.2, 1.0, 1.0)])
+    cases = []
+    for n, s, l, w0 in wheels:
+        a = rimless.half_angle(n)
+        w_star = rimless.fixed_point(a, s, l)
+        if w0 <= rimless.minimum_speed(a, s, l):
+            w0 = 1.05 * w_star
+        cases.append((f"rimless wheel, {n} spokes, slope {s} rad, l = {l} m",
+                      (lambda w, a=a, s=s, l=l: rimless.return_map(w, a, s, l)), w0, w_star))
+    if hidden:
+        cases.append(("map P(w) = 2.5 w - 1.5 + 0.1 (w - 1)^2 (fixed point 1, slope 2.5)",
+                      lambda w: 2.5 * w - 1.5 + 0.1 * (w - 1) ** 2, 1.4, 1.0))
+    return cases
+
+
+def check_newton_fixed_point(newton_fixed_point, hidden=False):
+    """Chapter 7: the student's Newton iteration on P(w) - w.
+
+    Calls ``newton_fixed_point(P, w0)`` on the maps of :func:`newton_cases` and
+    compares the result with the exact fixed point (to 1e-8); it also counts the
+    calls to P (at most 60: Newton converges in a handful of iterations, three calls
+    each).  The feedback recognizes the untouched start, a single application of P,
+    plain iteration w <- P(w) (too many calls, or lost on an unstable fixed point)
+    and the derivative P' used instead of P' - 1.
+
+    Parameters
+    ----------
+    newton_fixed_point : callable
+        ``newton_fixed_point(P, w0) -> float``.
+    hidden : bool, optional
+        Use the cases the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    if not callable(newton_fixed_point):
+        return _report(False, f"newton_fixed_point must be a function, got {newton_fixed_point!r}")
+    for name, P, w0, w_star in newton_cases(hidden):
+        Pc, calls = _counting(P)
+        try:
+            w = float(np.asarray(newton_fixed_point(Pc, w0)).ravel()[0])
+        except NotImplementedError:
+            return _report(False, "newton_fixed_point is not implemented yet")
+        except Exception as e:          # noqa: BLE001
+            return _report(False, f"newton_fixed_point raised {type(e).__name__}: {e} on the "
+                                  f"{name} (start {w0})")
+        if np.isfinite(w) and abs(w - w_star) < 1e-8:
+            if calls[0] > 60:
+                return _report(False, f"{name}: right, but P was called {calls[0]} times; "
+                                      "that is plain iteration w <- P(w), not Newton on "
+                                      "F(w) = P(w) - w")
+            continue
+        if np.isfinite(w) and abs(w - w0) < 1e-12:
+            return _report(False, f"{name}: you returned the start {w0}; iterate "
+                                  "w <- w - F(w) / F'(w) until |F(w)| < tol")
+        if np.isfinite(w) and abs(w - P(w0)) < 1e-12:
+            return _report(False, f"{name}: that is P(w0), one step of the map, not its "
+                                  "fixed point")
+
+        def wrong_newton(w=w0):
+            h = 1e-6
+            for _ in range(50):
+                d = (P(w + h) - P(w - h)) / (2 * h)
+                w = w - (P(w) - w) / d
+            return w
+        with np.errstate(all="ignore"):
+            try:
+                ww = wrong_newton()
+            except Exception:           # noqa: BLE001
+                ww = np.nan
+        if np.isfinite(w) and np.isfinite(ww) and abs(w - ww) < 1e-6:
+            return _report(False, f"{name}: the derivative of F(w) = P(w) - w is P'(w) - 1, "
+                                  "not P'(w)")
+        return _report(False, f"{name}: got {w!r}, the fixed point is {w_star:.10f} (start "
+                              f"{w0}); Newton's step is w <- w - F(w) / F'(w) with F(w) = P(w) - w "
+                              "and F'(w) = P'(w) - 1 from a central difference; it converges "
+                              "here (on an unstable fixed point too, where w <- P(w) does not)")
+    return _report(True, "right: Newton finds every fixed point, stable or not, in a few "
+                         "iterations")
+
+
+#: the goal of exercise 7.3: the 8-spoke wheel's average speed [m/s]
+EXERCISE_7_3_SPEED = 1.2
+
+
+def rimless_speed(alpha, gamma, l=1.0, g=9.81):
+    """The average speed of the rimless wheel's rolling gait: 2 l sin(alpha) / T(omega*).
+
+    Parameters
+    ----------
+    alpha : float
+        Half the angle between neighbouring spokes [rad].
+    gamma : float
+        Slope [rad].
+    l : float, optional
+        Spoke length [m].
+    g : float, optional
+        Gravity [m/s^2].
+
+    Returns
+    -------
+    float
+        Step length / step time at the fixed point [m/s].
+
+    Raises
+    ------
+    ModelError
+        For bad parameters.
+    NoImpactError
+        When the wheel has no rolling gait on this slope.
+    """
+    from ..sim import rimless
+    w = rimless.fixed_point(alpha, gamma, l, g)
+    return 2 * l * np.sin(alpha) / rimless.step_time(w, alpha, gamma, l, g)
+
+
+def check_wheel_slope(gamma, speed=EXERCISE_7_3_SPEED, tol=0.01):
+    """Chapter 7: a slope on which the 8-spoke wheel rolls at a target average speed.
+
+    Accepts a slope [rad] and compares the average speed of the wheel's rolling gait
+    (step length 2 l sin(alpha) over the step time at omega*) with the target, to
+    ``tol`` relative; the feedback recognizes degrees, a slope too shallow for a
+    gait, and omega* = target (the rate taken for the speed).
+
+    Parameters
+    ----------
+    gamma : float
+        The student's slope [rad].
+    speed : float, optional
+        The target speed [m/s].
+    tol : float, optional
+        Relative tolerance on the speed.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..errors import BipedCourseError
+    from ..sim import rimless
+    v, bad = _scalar(gamma, "gamma")
+    if v is None:
+        return bad
+    a = rimless.half_angle(8)
+    if v >= a:
+        return _report(False, f"gamma = {v} rad is not below alpha = pi/8 = {a:.4f} rad"
+                              + (" (is it in degrees? use radians)" if v > 1 else ""))
+    try:
+        vs = rimless_speed(a, v)
+    except BipedCourseError as e:
+        return _report(False, f"gamma = {v} rad has no rolling gait: {e}")
+    if abs(vs - speed) <= tol * speed:
+        return _report(True, f"right: on {v:.4f} rad the wheel rolls at {vs:.4f} m/s "
+                             f"(omega* = {rimless.fixed_point(a, v):.4f} rad/s)")
+    if abs(rimless.fixed_point(a, v) - speed) < 0.02 * speed:
+        return _report(False, f"on {v:.4f} rad omega* = {speed} rad/s, the post-impact RATE; the "
+                              f"goal is the average SPEED step length / step time, here {vs:.4f} m/s")
+    return _report(False, f"on {v:.4f} rad the wheel rolls at {vs:.4f} m/s, "
+                          f"{'too slow: steepen' if vs < speed else 'too fast: flatten'} the "
+                          f"slope (the goal is {speed} m/s within {100 * tol:.0f} %)")
+
+
 # -- chapter 8: zero dynamics -----------------------------------------------------------
 #: the design of exercises 8.1 and 8.2: walk3_hzd's constraints at another step angle
 EXERCISE_8_DESIGN = {"step_angle": 0.26, "torso": 0.3, "lead": 0.05}
@@ -1424,6 +1728,227 @@ def check_zeta_star(zeta_star, step_angle=0.26):
                               "section is just before the impact")
     return _report(False, "solve zeta = delta_zero^2 zeta - V_zero with the numbers of "
                           "hzd.zero_dynamics(model, outputs)")
+
+
+# -- chapter 8 (graded): Bezier polynomials, delta_zero^2 from the impact, an HZD design --
+def bezier_cases(hidden=False):
+    """The coefficient sets and arguments of exercise 8.1: ``[(alpha, s), ...]``.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: walk3's own coefficients at s = 0.3 and a cubic at s = 0.8.  True:
+        random coefficients of degrees 1 to 7, at the ends and at random s.
+
+    Returns
+    -------
+    list of tuple
+        ``(alpha, s)`` with alpha of shape (m, M + 1).
+    """
+    if not hidden:
+        from ..gait import walk3
+        return [(walk3.outputs().alpha, 0.3), (np.array([[0.0, 1.0, -1.0, 2.0]]), 0.8)]
+    rng = np.random.default_rng(81)
+    cases = []
+    for M in range(1, 8):
+        a = rng.normal(size=(int(rng.integers(1, 4)), M + 1))
+        for s in (0.0, 1.0, float(rng.uniform()), float(rng.uniform())):
+            cases.append((a, s))
+    return cases
+
+
+def check_bezier(bezier_fn, hidden=False):
+    """Chapter 8: the student's Bezier polynomial and its derivative in s.
+
+    Calls ``bezier_fn(alpha, s)`` on :func:`bezier_cases` and compares both returned
+    arrays with :func:`~biped_course.control.outputs.bezier` to 1e-10; the feedback
+    recognizes the missing binomial coefficients, the missing factor M of the
+    derivative and a swapped s and 1 - s.
+
+    Parameters
+    ----------
+    bezier_fn : callable
+        ``bezier_fn(alpha, s) -> (b, db)``, arrays of shape (m,).
+    hidden : bool, optional
+        Use the cases the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    from ..control.outputs import bezier
+    if not callable(bezier_fn):
+        return _report(False, f"bezier_fn must be a function, got {bezier_fn!r}")
+    for alpha, s in bezier_cases(hidden):
+        alpha = np.asarray(alpha, float)
+        M = alpha.shape[1] - 1
+        b_ref, d_ref, _ = bezier(alpha, s)
+        try:
+            b, d = bezier_fn(alpha.copy(), s)
+            b = np.asarray(b, float).reshape(alpha.shape[0])
+            d = np.asarray(d, float).reshape(alpha.shape[0])
+        except NotImplementedError:
+            return _report(False, "the Bezier function is not implemented yet")
+        except Exception as e:          # noqa: BLE001
+            return _report(False, f"bezier raised {type(e).__name__}: {e} for degree {M} at "
+                                  f"s = {s}; return a pair (b, db) of arrays of shape (m,)")
+        where = f"degree {M} at s = {s:.3f}"
+        if not np.allclose(b, b_ref, atol=1e-10):
+            k = np.arange(M + 1)
+            if np.allclose(b, alpha @ (s ** k * (1 - s) ** (M - k)), atol=1e-10):
+                return _report(False, f"{where}: the binomial coefficients C(M, k) are missing")
+            if np.allclose(b, bezier(alpha, 1 - s)[0], atol=1e-10):
+                return _report(False, f"{where}: s and 1 - s are swapped: alpha_0 is the value "
+                                      "at s = 0, the start of the step")
+            return _report(False, f"{where}: b = {np.round(b, 6)}, expected {np.round(b_ref, 6)}; "
+                                  "b(s) = sum_k alpha_k C(M,k) s^k (1-s)^(M-k)")
+        if not np.allclose(d, d_ref, atol=1e-10):
+            if M > 1 and np.allclose(M * d, d_ref, atol=1e-10):
+                return _report(False, f"{where}: the derivative lacks the factor M = {M}")
+            return _report(False, f"{where}: db/ds = {np.round(d, 6)}, expected "
+                                  f"{np.round(d_ref, 6)}; db/ds = M sum_k (alpha_(k+1) - "
+                                  "alpha_k) C(M-1,k) s^k (1-s)^(M-1-k)")
+    return _report(True, "right: b(s) and db/ds match on every case")
+
+
+def delta_zero_cases(hidden=False):
+    """The designs of exercise 8.2: ``[(name, model, outputs), ...]``.
+
+    Parameters
+    ----------
+    hidden : bool, optional
+        False: walk3_hzd's constraints at the step angle 0.26 rad.  True: walk3_hzd at
+        (0.32, 0.3, 0.1) and (0.28, 0.35, 0.0), and RABBIT's five-link constraints.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, model, outputs)``: a label, the compiled model, invariant outputs.
+    """
+    from ..gait import walk3_hzd
+    m = walk3_hzd.model()
+    if not hidden:
+        return [("walk3_hzd, step angle 0.26 rad", m, walk3_hzd.outputs(step_angle=0.26))]
+    from ..gait import rabbit5_hzd
+    return [("walk3_hzd (0.32, 0.3, 0.1)", m, walk3_hzd.outputs(0.32, 0.3, 0.1)),
+            ("walk3_hzd (0.28, 0.35, 0.0)", m, walk3_hzd.outputs(0.28, 0.35, 0.0)),
+            ("rabbit5_hzd", rabbit5_hzd.model(), rabbit5_hzd.outputs())]
+
+
+def check_delta_zero_fn(delta_zero_sq_fn, hidden=False):
+    """Chapter 8: the student's delta_zero^2 from the impact of the surface.
+
+    Calls ``delta_zero_sq_fn(model, out)`` on :func:`delta_zero_cases` and compares
+    it with :func:`~biped_course.control.hzd.zero_dynamics`'s delta_zero^2 to 1e-9;
+    the feedback recognizes delta_zero unsquared, the inverted ratio and the wrong
+    row of D (sigma is the last, unactuated row).
+
+    Parameters
+    ----------
+    delta_zero_sq_fn : callable
+        ``delta_zero_sq_fn(model, out) -> float``.
+    hidden : bool, optional
+        Use the designs the student has not seen.
+
+    Returns
+    -------
+    bool
+        True if every case is right, False otherwise (the verdict is also printed).
+    """
+    from ..control import hzd
+    if not callable(delta_zero_sq_fn):
+        return _report(False, f"delta_zero_sq_fn must be a function, got {delta_zero_sq_fn!r}")
+    for name, m, out in delta_zero_cases(hidden):
+        try:
+            v = float(delta_zero_sq_fn(m, out))
+        except NotImplementedError:
+            return _report(False, "the delta_zero^2 function is not implemented yet")
+        except Exception as e:          # noqa: BLE001
+            return _report(False, f"{name}: raised {type(e).__name__}: {e}")
+        imp = hzd.surface_impact(m, out)
+        d = hzd.impact_gain(m, out, imp)
+        ref = d * d
+        if np.isfinite(v) and abs(v - ref) < 1e-9:
+            continue
+        if abs(v - d) < 1e-9:
+            return _report(False, f"{name}: that is delta_zero = sigma+/sigma-; the map acts on "
+                                  "zeta = sigma^2 / 2, so square it")
+        if abs(v - 1 / ref) < 1e-9:
+            return _report(False, f"{name}: the ratio is inverted: delta_zero = sigma+ / sigma-, "
+                                  "after over before")
+        r0 = (m.D(imp["q_plus"])[0] @ imp["dq_plus"]) / (m.D(imp["q_minus"])[0] @ imp["dq_minus"])
+        if abs(v - r0 * r0) < 1e-9:
+            return _report(False, f"{name}: sigma is the LAST row of D times dq, the momentum "
+                                  "conjugate to the unactuated coordinate")
+        return _report(False, f"{name}: got {v!r}, expected {ref:.6f}; sigma = D(q)[n-1] @ dq "
+                              "before and after the impact of hzd.surface_impact")
+    return _report(True, "right: delta_zero^2 matches on every design")
+
+
+#: the goal of exercise 8.3: the largest delta_zero^2, and the steps to walk
+EXERCISE_8_3 = {"delta_zero_sq": 0.69, "steps": 20}
+
+
+def check_hzd_design(design, steps=None):
+    """Chapter 8: a walk3_hzd design whose gait contracts faster than walk3_hzd's own.
+
+    ``design = (step_angle, torso, lead)`` of :func:`biped_course.gait.walk3_hzd.outputs`.
+    The check makes the constraints impact invariant, needs a periodic orbit of the
+    hybrid zero dynamics with delta_zero^2 below ``EXERCISE_8_3["delta_zero_sq"]``
+    and walks the full robot from it for ``steps`` steps without a fall.  The feedback
+    names which goal fails, with the number.
+
+    Parameters
+    ----------
+    design : sequence of 3 float
+        step_angle [rad], torso [rad], lead [rad].
+    steps : int, optional
+        Steps to walk (default ``EXERCISE_8_3["steps"]``).
+
+    Returns
+    -------
+    bool
+        True if the design meets the goals, False otherwise (the verdict is also printed).
+    """
+    from ..control import hzd
+    from ..errors import BipedCourseError
+    from ..gait import build, walk3_hzd
+    from ..sim.walker import Walker
+    steps = EXERCISE_8_3["steps"] if steps is None else int(steps)
+    d, bad = _array(design, (3,), "design (step_angle, torso, lead)")
+    if d is None:
+        return bad
+    name = "(" + ", ".join(f"{x:g}" for x in d) + ")"
+    m = walk3_hzd.model()
+    try:
+        out = walk3_hzd.outputs(*d)
+        zd = hzd.zero_dynamics(m, out)
+    except BipedCourseError as e:
+        return _report(False, f"design {name}: the constraints cannot be made invariant: {e}")
+    if not zd.exists:
+        return _report(False, f"design {name}: the zero dynamics has no periodic orbit "
+                              "(the stance phase cannot get over the top or the impact "
+                              "stops it; try a smaller step angle)")
+    goal = EXERCISE_8_3["delta_zero_sq"]
+    if not zd.delta_zero_sq < goal:
+        return _report(False, f"design {name}: delta_zero^2 = {zd.delta_zero_sq:.4f}, not "
+                              f"below {goal}; it depends on the pre-impact pose and velocity "
+                              "direction: a longer step or more lead lowers it")
+    wb = build("walk3_hzd")
+    w = Walker(m, out, wb.K, u_max=wb.gait.get("u_max"),
+               impact_rule=wb.gait.get("impact_rule", "crossing"))
+    x = zd.state()
+    try:
+        r = w.walk(steps, x[:3], x[3:])
+    except BipedCourseError as e:
+        return _report(False, f"design {name}: the robot does not walk: {e}")
+    if r.fell or r.n_steps < steps:
+        return _report(False, f"design {name}: delta_zero^2 = {zd.delta_zero_sq:.4f} is fine "
+                              f"but the robot falls after {r.n_steps} of {steps} steps (the swing "
+                              "foot or the torque limit); stay closer to walk3_hzd's design")
+    return _report(True, f"right: delta_zero^2 = {zd.delta_zero_sq:.4f} < {goal}, {steps} steps "
+                         f"walked, period {zd.summary()['period']:.3f} s")
 
 
 # -- chapter 9: five links -------------------------------------------------------------
