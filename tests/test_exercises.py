@@ -510,6 +510,8 @@ def test_chapter_3_checks(capsys):
     assert "widen" in capsys.readouterr().out.splitlines()[-1]
     assert not ex.check_step_range(np.arcsin(np.array([lo, hi]) / 2))
     assert "half angles" in capsys.readouterr().out.splitlines()[-1]
+
+
 # -- chapter 7 (graded exercises 7.1-7.3) ---------------------------------------------
 def _fd_stability(P, x_star, eps=1e-6):
     x = np.atleast_1d(np.asarray(x_star, float))
