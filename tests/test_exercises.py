@@ -15,10 +15,14 @@ from biped_course.control import lqr
     lambda: ex.check_D11_physical("J1 + m1*c1**2"),
     lambda: ex.check_D11_physical("not an expression ((("),
     lambda: ex.check_property_of_C("C symmetric"),
-    lambda: ex.check_post_impact_velocity([0, 0, 0]),
+    lambda: ex.check_impact_map(None),
+    lambda: ex.check_impact_map(lambda model, q, dq: (q, dq, np.zeros(2))),
+    lambda: ex.check_step_range([0.3, 1.5]),
+    lambda: ex.check_step_range("wide"),
     lambda: ex.check_friction(0.1),
-    lambda: ex.check_relative_degree(2),
-    lambda: ex.check_decoupling_matrix(np.eye(2)),
+    lambda: ex.check_lie_derivative(None),
+    lambda: ex.check_relative_degree_fn(lambda h, f, g, x: 2),
+    lambda: ex.check_io_law(lambda model, out, q, dq, v: np.zeros(out.m)),
     lambda: ex.check_lqr_gain(np.zeros((2, 4)), [0.1, 1, 0.1, 1], [20, 20]),
     lambda: ex.check_poles([-1, -2, -3, -4], lqr.THESIS_K),
     lambda: ex.check_rk4_limit(0.02),
@@ -49,15 +53,15 @@ def test_hints_name_the_mistake(capsys):
     ex.check_shape_to_relative(q, [-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, q4, q2 - np.pi])
     assert "errata 8" in capsys.readouterr().out
     m, qq, dq = ex.impact_case()
-    ex.check_post_impact_velocity(m.impact(qq, dq).dq_extended[:3])
+    ex.check_impact_map(lambda model, q, dq: (model.Q @ q + model.Pi,
+                                              model.impact(q, dq).dq_extended[:len(q)],
+                                              model.impact(q, dq).F))
     assert "relabelling" in capsys.readouterr().out
 
 
 def test_right_answers_pass():
     m, q, dq = ex.impact_case()
-    assert ex.check_post_impact_velocity(m.impact(q, dq).dq)
     assert ex.check_friction(m.impact(q, dq).friction_ratio)
-    assert ex.check_relative_degree(3)
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
     assert ex.check_total_mass(32.0)
@@ -122,7 +126,7 @@ def test_friction_check_accepts_the_precision_exercise_3_2_asks_for():
     nb = json.loads((Path(__file__).resolve().parent.parent / "notebooks"
                      / "03_impact.ipynb").read_text())
     text = {c["id"]: "".join(c["source"]) for c in nb["cells"]}
-    assert "0.1 %" in text["cell-16"] and "four significant digits" in text["cell-16"]
+    assert "0.1 %" in text["cell-14"] and "four significant digits" in text["cell-14"]
     code = "\n".join(t for c, t in zip(nb["cells"], text.values()) if c["cell_type"] == "code")
     assert "res.friction_ratio" not in code      # the case's ratio is the exercise's answer
 def test_chapter_10_checks(capsys):
@@ -160,6 +164,510 @@ def test_zero_dynamics_checks(capsys):
     assert "1 - delta_zero^2" in capsys.readouterr().out
     assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
     assert "post-impact" in capsys.readouterr().out
+
+
+# -- chapter 10: the exercises of the nbgrader source -----------------------------------
+def _reaction_momentum(model, q, dq, ddq):
+    """A right answer to 10.1: the second difference of the centres of mass."""
+    h = 1e-4
+    com = lambda t: model.com(q + t * dq + 0.5 * t * t * ddq)      # noqa: E731
+    W = np.array([0.0, model.total_mass * model.params["g"]])
+    return model.masses @ ((com(h) - 2 * com(0.0) + com(-h)) / h ** 2) + W
+
+
+def test_chapter_10_ground_reaction_function(capsys):
+    from biped_course.model.forces import ground_reaction
+    assert ex.check_ground_reaction_function(_reaction_momentum)
+    m, q, dq, u = ex.reaction_case()
+    rng = np.random.default_rng(3)
+    more = [(m, q + rng.uniform(-0.2, 0.2, 5), rng.uniform(-1, 1, 5), rng.uniform(-5, 5, 5))]
+    assert ex.check_ground_reaction_function(_reaction_momentum, states=more)
+    capsys.readouterr()
+    W = lambda mod: np.array([0.0, mod.total_mass * mod.params["g"]])     # noqa: E731
+    wrong = [
+        (lambda mod, *s: _reaction_momentum(mod, *s) - W(mod), "carries the weight"),
+        (lambda mod, *s: -_reaction_momentum(mod, *s), "sign"),
+        (lambda mod, *s: W(mod), "weight alone"),
+        (lambda mod, q, dq, ddq: (ground_reaction(mod, q, dq, ddq) - W(mod)) / mod.total_mass
+         + W(mod), "own mass"),
+        (lambda mod, q, dq, ddq: _reaction_momentum(mod, q, dq, 0 * ddq), "not right"),
+        (lambda *a: None, "shape"),
+        (lambda *a: 1 / 0, "ZeroDivisionError"),
+        ("F", "must be a function"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_ground_reaction_function(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def _contact_ok(f, mu):
+    def cone(F):
+        F = np.asarray(F, float).reshape(-1, 2)
+        return bool(np.all((F[:, 1] > 0) & (np.abs(F[:, 0]) <= mu * F[:, 1])))
+    return cone(f["F"]) and cone(f["impulses"]) and bool(np.all(f["liftoff"] > 0))
+
+
+def test_chapter_10_contact_verdict(capsys):
+    assert ex.check_contact_verdict(_contact_ok)
+    for desc, f, mu, verdict in ex.contact_cases():
+        assert ex.contact_ok_reference(f, mu) is verdict, desc
+    capsys.readouterr()
+    ratio_only = lambda f, mu: bool(np.all(np.abs(f["F"][:, 0] / f["F"][:, 1]) <= mu)    # noqa
+                                    and np.all(np.abs(f["impulses"][:, 0] / f["impulses"][:, 1])
+                                               <= mu) and np.all(f["liftoff"] > 0))
+    no_abs = lambda f, mu: bool(np.all(f["F"][:, 0] <= mu * f["F"][:, 1])       # noqa: E731
+                                and np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0))
+    no_impulse = lambda f, mu: bool(np.all(f["F"][:, 1] > 0) and np.all(f["liftoff"] > 0)  # noqa
+                                    and np.all(np.abs(f["F"][:, 0]) <= mu * f["F"][:, 1]))
+    for fn, hint in ((ratio_only, "pulls"), (no_abs, "backward"), (no_impulse, "impulse"),
+                     (lambda f, mu: True, "slides"), (lambda f, mu: "yes", "True or False")):
+        assert ex.check_contact_verdict(fn) is False
+        assert hint in capsys.readouterr().out
+
+
+def test_chapter_10_friction_design(capsys):
+    f = ex.walk_forces_of(ex.FRICTION_GAIT, ex.FRICTION_STEPS)
+    need = f["mu_needed"]
+    assert ex.check_friction_design(need + 1e-4, _contact_ok)
+    capsys.readouterr()
+    for mu, hint in ((need - 1e-3, "look higher"), (need + 0.01, "look lower"),
+                     (0.45, "look higher"), (0.0, "look higher"), ("wet", "number")):
+        assert ex.check_friction_design(mu) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_friction_design(need + 1e-4, lambda f, mu: False) is False
+    assert "your contact_ok" in capsys.readouterr().out
+
+
+# -- chapter 9: the exercises of the nbgrader source ------------------------------------
+def _mass_and_cog(params, q):
+    import biped_course as bc
+    m = np.array([params[f"m{i}"] for i in range(1, 6)], float)
+    return m.sum(), m @ bc.numeric_model(5, params).com(q) / m.sum()
+
+
+def test_chapter_9_mass_and_cog(capsys):
+    import biped_course as bc
+    base = bc.preset("rabbit")["params"]
+    other = dict(base, m5=20.0, l2=0.5, c2=0.2)
+    q = np.array(bc.preset("rabbit")["q0"], float) + 0.1
+    assert ex.check_mass_and_cog(_mass_and_cog, cases=[(other, q)])
+    capsys.readouterr()
+    rabbit_only = lambda p, q: _mass_and_cog(base, q)                       # noqa: E731
+    wrong = [
+        (lambda p, q: (_mass_and_cog(p, q)[0] - p["m5"], _mass_and_cog(p, q)[1]), "weigh"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       _mass_and_cog(p, q)[0] * _mass_and_cog(p, q)[1]), "divide"),
+        (lambda p, q: (_mass_and_cog(p, q)[0],
+                       bc.numeric_model(5, p).com(q).mean(axis=0)), "mean of the links"),
+        (lambda p, q: 32.0, "two things"),
+        (lambda p, q: (32.0, [0.0, 0.0]), "not right"),
+    ]
+    for fn, hint in wrong:
+        assert ex.check_mass_and_cog(fn) is False
+        assert hint in capsys.readouterr().out
+    assert ex.check_mass_and_cog(rabbit_only, cases=[(other, q)]) is False
+    assert "case 1" in capsys.readouterr().out
+
+
+def test_chapter_9_knee_design(capsys):
+    from biped_course.errors import DesignError
+    lo, hi = 0.2, 0.9
+    while hi - lo > 1e-3:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if ex.mid_swing_clearance(mid) >= ex.KNEE_CLEARANCE else (mid, hi)
+    assert 0.5 < hi < 0.65
+    assert ex.check_knee_design(hi)
+    capsys.readouterr()
+    for k, hint in ((hi - 0.005, "bend more"), (hi + 0.05, "lower"), (0.32, "bend more"),
+                    (0.0, "look between"), (3.0, "look between"), ("bent", "number")):
+        assert ex.check_knee_design(k) is False
+        assert hint in capsys.readouterr().out
+    with pytest.raises(DesignError, match="knee_peak"):
+        ex.knee_outputs(-0.1)
+
+
+def test_chapter_9_torque_limit(capsys):
+    from biped_course import gait
+    w = gait.build(ex.TORQUE_GAIT)
+    walks = lambda U: w.with_(u_max=U).walk(ex.TORQUE_STEPS, w.gait["q0"],          # noqa
+                                            w.gait["dq0"]).n_steps == ex.TORQUE_STEPS
+    lo, hi = 5.0, 200.0
+    while hi - lo > 0.25:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if walks(mid) else (mid, hi)
+    assert ex.check_rabbit_torque_limit(hi)
+    capsys.readouterr()
+    for u, hint in ((lo - 0.5, "raise the limit"), (hi + 3.0, "lower"),
+                    (gait.peak_torque(w.walk(ex.TORQUE_STEPS, w.gait["q0"], w.gait["dq0"])),
+                     "lower")):
+        assert ex.check_rabbit_torque_limit(u) is False
+        assert hint in capsys.readouterr().out
+
+
+# -- chapter 2: the compass gait's D and G, the Christoffel C ------------------------------
+def _compass_right(q, p):
+    D, _, G = ex.compass_reference(q, (0.0, 0.0), p)
+    return D, G
+
+
+def _with(change):
+    def f(q, p):
+        D, G = _compass_right(q, p)
+        return change(D.copy(), G.copy(), q, p)
+    return f
+
+
+def test_compass_check_accepts_the_right_D_and_G(capsys):
+    assert ex.check_compass_D_G(_compass_right)
+    assert capsys.readouterr().out.startswith("\u2714")
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, G, q, p: (D * [[1, -1], [-1, 1]], G), "sign is flipped"),
+    (lambda D, G, q, p: (D, -G), "wrong sign"),
+    (lambda D, G, q, p: (D + [[p["m"] * (p["a"] ** 2 - p["b"] ** 2), 0], [0, 0]], G), "used a"),
+    (lambda D, G, q, p: (D - [[0, 0], [0, p["m_H"] * (p["a"] + p["b"]) ** 2]], G), "hip mass"),
+    (lambda D, G, q, p: (D + [[0, 1.0], [0, 0]], G), "not symmetric"),
+    (lambda D, G, q, p: (D, G * [1, 0.5]), "G[1]"),
+    (lambda D, G, q, p: (D[:1], G), "shape"),
+])
+def test_compass_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_compass_D_G(_with(wrong)) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_compass_check_survives_a_stub_and_a_non_function(capsys):
+    def stub(q, p):
+        raise NotImplementedError()
+    assert ex.check_compass_D_G(stub) is False
+    assert "not implemented" in capsys.readouterr().out
+    assert ex.check_compass_D_G(None) is False
+
+
+def test_compass_reference_is_the_package_compass_gait():
+    from biped_course.sim.compass import compass_gait
+    p = {"m": 3.0, "m_H": 8.0, "a": 0.55, "b": 0.4, "g": 9.81}
+    x = np.array([0.3, -0.2, 0.5, -1.0])
+    D, C, G = ex.compass_reference(x[:2], x[2:], p)
+    assert np.allclose(np.linalg.solve(D, -C @ x[2:] - G), compass_gait(**p).flow(0.0, x)[2:])
+    Dq = lambda q: ex.compass_reference(q, (0, 0), p)[0]
+    assert np.allclose(ex._christoffel_reference(Dq, x[:2], x[2:]), C, atol=1e-8)
+
+
+def _fd(h=1e-6, central=True):
+    def dD(D, q):
+        n = len(q)
+        out = np.empty((n, n, n))
+        for i in range(n):
+            e = np.zeros(n)
+            e[i] = h
+            out[i] = (D(q + e) - (D(q - e) if central else D(q))) / (2 * h if central else h)
+        return out
+    return dD
+
+
+def test_christoffel_check_accepts_the_right_C_on_dof_3_and_dof_5():
+    import biped_course as bc
+    right = lambda D, q, dq: ex._christoffel_reference(D, q, dq)
+    assert ex.check_christoffel(right)
+    assert ex.check_christoffel(right, model=bc.numeric_model(5, bc.preset("rabbit")["params"]))
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq).T, "transposed"),
+    (lambda D, q, dq: (D(q + 1e-6 * dq) - D(q - 1e-6 * dq)) / 4e-6, "Ddot/2"),
+    (lambda D, q, dq: (np.einsum("ikj,i->kj", _fd()(D, q), dq)
+                       - 0.5 * np.einsum("kij,i->kj", _fd()(D, q), dq)), "not the Christoffel"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-3) * (1 + 1e-4), "not accurate"),
+    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-12), "not accurate"),
+    (lambda D, q, dq: np.zeros((3, 3)), "C_kj = sum_i"),
+    (lambda D, q, dq: None, "shape"),
+])
+def test_christoffel_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_christoffel(wrong) is False
+    assert hint in capsys.readouterr().out
+
+
+# -- chapter 1: shape -> DH as a function, the dof-5 swing foot ---------------------------
+def _dh_right(q):
+    q1, q2, q3, q4, q5 = q
+    return np.array([-np.pi / 2 - q1 - q2 - q5, q1, np.pi + q2 - q3, -q4, q2 - np.pi])
+
+
+def _u(psi):
+    return np.array([np.sin(psi), np.cos(psi)])
+
+
+def _foot_right(q, l):
+    q1, q2, q3, q4, q5 = q
+    return (-l[0] * _u(q1 + q2 + q5) - l[1] * _u(q2 + q5)
+            + l[2] * _u(q3 + q5) + l[3] * _u(q3 + q4 + q5))
+
+
+def test_shape_to_dh_check(capsys):
+    assert ex.check_shape_to_dh(_dh_right)
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) + 2 * np.pi)      # wrapping is fine
+    capsys.readouterr()
+    assert ex.check_shape_to_dh(lambda q: _dh_right(q) * [1, 1, 1, -1, 1]) is False
+    assert "errata 8" in capsys.readouterr().out
+    assert ex.check_shape_to_dh(lambda q: None) is False
+    assert ex.check_shape_to_dh("R q + phi") is False
+
+
+@pytest.mark.parametrize("wrong, hint", [
+    (lambda q, l: _foot_right(q, l) * [-1, 1], "mirrored"),
+    (lambda q, l: -_foot_right(q, l), "sign is flipped"),
+    (lambda q, l: _foot_right(q, l) - l[3] * _u(q[2] + q[3] + q[4]), "swing knee"),
+    (lambda q, l: _foot_right(q, [l[0]] * 5), "Check the hip first"),
+    (lambda q, l: _foot_right(q, l)[:1], "shape"),
+])
+def test_swing_foot_check_names_the_mistake(wrong, hint, capsys):
+    assert ex.check_swing_foot(_foot_right)
+    capsys.readouterr()
+    assert ex.check_swing_foot(wrong) is False
+    assert hint in capsys.readouterr().out
+
+
+def test_swing_foot_check_survives_a_stub(capsys):
+    def stub(q, l):
+        raise NotImplementedError()
+    assert ex.check_swing_foot(stub) is False
+    assert "not implemented" in capsys.readouterr().out
+
+
+def _lie(h, f, x):
+    import sympy as sp
+    return sum(sp.diff(h, xi) * fi for xi, fi in zip(x, f))
+
+
+def _rd(h, f, g, x, simplify=True, start=1):
+    import sympy as sp
+    Lk = h
+    for k in range(1, len(x) + 1):
+        e = _lie(Lk, g, x)
+        if (sp.simplify(e) if simplify else e) != 0:
+            return k - 1 + start
+        Lk = _lie(Lk, f, x)
+    return None
+
+
+def _law(model, out, q, dq, v, curvature=True, sign=-1):
+    _, _, H, curv = out.evaluate(q, dq)
+    X = np.linalg.solve(model.D(q), np.column_stack([model.B, model.h(q, dq)]))
+    Lf2 = (curv if curvature else 0) - H @ X[:, -1]
+    return np.linalg.solve(H @ X[:, :-1], v + sign * Lf2)
+
+
+def test_chapter_4_checks(capsys):
+    """Chapter 4: the right Lie derivative, relative degree and law pass (also on the
+    hidden cases); the usual slips are named."""
+    import sympy as sp
+    assert ex.check_lie_derivative(_lie)
+    assert not ex.check_lie_derivative(lambda h, f, x: sum(sp.diff(h, xi) for xi in x))
+    assert "without multiplying" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_lie_derivative(lambda h, f, x: sp.Matrix([h]).jacobian(x))
+    assert "matrix" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_relative_degree_fn(_rd)
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, simplify=False))
+    assert "simplify" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, start=0))
+    assert "off by -1" in capsys.readouterr().out.splitlines()[-1]
+    assert ex.check_io_law(_law) and ex.check_io_law(_law, ex.io_cases("hidden"))
+    assert not ex.check_io_law(lambda *a: _law(*a, curvature=False))
+    assert "curvature" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda *a: _law(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_io_law(lambda m, o, q, dq, v: np.linalg.solve(
+        o.H(q) @ np.linalg.solve(m.D(q), m.B), v))
+    assert "missing L_f^2 h" in capsys.readouterr().out.splitlines()[-1]
+
+
+def _impact(model, q, dq, sign=-1, relabel=True):
+    n = len(q)
+    De, E = model.Di(q), model.J_end(q)
+    sol = np.linalg.solve(np.block([[De, sign * E.T], [E, np.zeros((2, 2))]]),
+                          np.r_[De @ np.r_[dq, 0, 0], 0, 0])
+    Q = model.Q if relabel else np.eye(n)
+    return Q @ q + (model.Pi if relabel else 0), Q @ sol[:n], sol[n + 2:]
+
+
+def test_chapter_3_checks(capsys):
+    """Chapter 3: the right impact map and step range pass (the map also on the hidden
+    cases); the usual slips are named."""
+    assert ex.check_impact_map(_impact) and ex.check_impact_map(_impact, ex.impact_cases("hidden"))
+    assert not ex.check_impact_map(lambda *a: _impact(*a, sign=+1))
+    assert "sign" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_impact_map(lambda *a: _impact(*a, relabel=False))
+    assert "old pose" in capsys.readouterr().out.splitlines()[-1]
+    lo, hi = ex._feasible_step_range()
+    assert 0.07 < lo < 0.08 and 0.94 < hi < 0.96
+    assert ex.check_step_range((lo + 1e-3, hi - 1e-3))
+    assert not ex.check_step_range((lo - 0.01, hi - 0.01))
+    assert "friction" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((lo + 0.01, hi + 0.01))
+    assert "into the ground" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range((0.3, 0.6))
+    assert "widen" in capsys.readouterr().out.splitlines()[-1]
+    assert not ex.check_step_range(np.arcsin(np.array([lo, hi]) / 2))
+    assert "half angles" in capsys.readouterr().out.splitlines()[-1]
+
+
+# -- chapter 7 (graded exercises 7.1-7.3) ---------------------------------------------
+def _fd_stability(P, x_star, eps=1e-6):
+    x = np.atleast_1d(np.asarray(x_star, float))
+    n = len(x)
+    J = np.empty((n, n))
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps * max(1.0, abs(x[i]))
+        J[:, i] = (np.atleast_1d(P(x + e)) - np.atleast_1d(P(x - e))) / (2 * e[i])
+    rho = float(np.abs(np.linalg.eigvals(J)).max())
+    return rho, bool(rho < 1)
+
+
+def _newton(P, w0, tol=1e-12, max_iter=30, h=1e-6, minus_one=True):
+    w = float(w0)
+    for _ in range(max_iter):
+        F = P(w) - w
+        if abs(F) < tol:
+            break
+        w = w - F / ((P(w + h) - P(w - h)) / (2 * h) - (1.0 if minus_one else 0.0))
+    return w
+
+
+def test_chapter_7_fd_stability_check(capsys):
+    """7.1: the right Jacobian passes on seen and unseen maps; real parts, the Jacobian of
+    P - x, a wrong verdict and an unimplemented stub are named."""
+    from biped_course.sim.hybrid import jacobian
+    assert ex.check_fd_stability(_fd_stability)
+    assert ex.check_fd_stability(_fd_stability, hidden=True)
+    capsys.readouterr()
+
+    def real_part(P, x):
+        r = float(np.abs(np.linalg.eigvals(jacobian(P, x)).real).max())
+        return r, r < 1
+    assert not ex.check_fd_stability(real_part)
+    assert "MODULUS" in capsys.readouterr().out
+
+    def minus_identity(P, x):
+        r = float(np.abs(np.linalg.eigvals(jacobian(P, x) - np.eye(len(x)))).max())
+        return r, r < 1
+    assert not ex.check_fd_stability(minus_identity)
+    assert "P(x) - x" in capsys.readouterr().out
+    assert not ex.check_fd_stability(lambda P, x: (_fd_stability(P, x)[0], True))
+    assert "verdict" in capsys.readouterr().out
+
+    def stub(P, x):
+        raise NotImplementedError()
+    assert not ex.check_fd_stability(stub)
+    assert "not implemented" in capsys.readouterr().out
+
+
+def test_chapter_7_newton_check(capsys):
+    """7.2: Newton passes; plain iteration, the missing -1, the start returned are named."""
+    assert ex.check_newton_fixed_point(_newton)
+    assert ex.check_newton_fixed_point(_newton, hidden=True)
+    capsys.readouterr()
+
+    def iterate(P, w0):
+        w = w0
+        for _ in range(200):
+            w = P(w)
+        return w
+    assert not ex.check_newton_fixed_point(iterate)
+    assert "plain iteration" in capsys.readouterr().out
+    assert not ex.check_newton_fixed_point(lambda P, w0: _newton(P, w0, minus_one=False))
+    assert "P'(w) - 1" in capsys.readouterr().out
+    assert not ex.check_newton_fixed_point(lambda P, w0: w0)
+    assert "returned the start" in capsys.readouterr().out
+    # plain iteration cannot find the unstable fixed point of the hidden map
+    name, P, w0, w_star = ex.newton_cases(hidden=True)[-1]
+    assert abs(_newton(P, w0) - w_star) < 1e-10
+
+
+def test_chapter_7_wheel_slope_check(capsys):
+    """7.3: the slope for 1.2 m/s passes, confirmed by the simulated wheel; the rate taken
+    for the speed, too shallow a slope and degrees are named."""
+    from scipy.optimize import brentq
+    from biped_course.sim import poincare, rimless
+    a = rimless.half_angle(8)
+    s = brentq(lambda x: ex.rimless_speed(a, x) - ex.EXERCISE_7_3_SPEED, 0.08, 0.38)
+    assert ex.check_wheel_slope(s)
+    fp = poincare.fixed_point(rimless.rimless_wheel(a, s), [rimless.section_angle(a, s), 2.0])
+    assert abs(fp.speed - ex.EXERCISE_7_3_SPEED) < 1e-6
+    capsys.readouterr()
+    s_rate = brentq(lambda x: rimless.fixed_point(a, x) - ex.EXERCISE_7_3_SPEED, 0.08, 0.38)
+    assert not ex.check_wheel_slope(s_rate)
+    assert "RATE" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(0.08)
+    assert "steepen" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(np.degrees(s))
+    assert "degrees" in capsys.readouterr().out
+    assert not ex.check_wheel_slope(0.01)
+    assert "no rolling gait" in capsys.readouterr().out
+
+
+# -- chapter 8 (graded exercises 8.1-8.3) ---------------------------------------------
+def _bezier(alpha, s, factor=True):
+    from math import comb
+    alpha = np.asarray(alpha, float)
+    M = alpha.shape[1] - 1
+    k = np.arange(M + 1)
+    b = alpha @ (np.array([comb(M, j) for j in k], float) * s**k * (1 - s)**(M - k))
+    k1 = np.arange(M)
+    b1 = np.array([comb(M - 1, j) for j in k1], float) * s**k1 * (1 - s)**(M - 1 - k1)
+    return b, (M if factor else 1) * (np.diff(alpha, axis=1) @ b1)
+
+
+def test_chapter_8_bezier_check(capsys):
+    """8.1: the right polynomial passes; missing binomials, factor M and s <-> 1 - s are named."""
+    assert ex.check_bezier(_bezier)
+    assert ex.check_bezier(_bezier, hidden=True)
+    capsys.readouterr()
+    assert not ex.check_bezier(lambda a, s: _bezier(a, s, factor=False))
+    assert "factor M" in capsys.readouterr().out
+    assert not ex.check_bezier(lambda a, s: _bezier(a, 1 - s))
+    assert "swapped" in capsys.readouterr().out
+
+    def no_binomials(a, s):
+        a = np.asarray(a, float)
+        k = np.arange(a.shape[1])
+        return a @ (s**k * (1 - s)**(a.shape[1] - 1 - k)), _bezier(a, s)[1]
+    assert not ex.check_bezier(no_binomials)
+    assert "binomial" in capsys.readouterr().out
+
+
+def _dz(model, out, row=None):
+    from biped_course.control import hzd
+    imp = hzd.surface_impact(model, out)
+    r = model.dof - 1 if row is None else row
+    return float(((model.D(imp["q_plus"])[r] @ imp["dq_plus"])
+                  / (model.D(imp["q_minus"])[r] @ imp["dq_minus"])) ** 2)
+
+
+def test_chapter_8_delta_zero_check(capsys):
+    """8.2: sigma from the last row passes (also for RABBIT); unsquared, inverted, row 0 named."""
+    assert ex.check_delta_zero_fn(_dz)
+    assert ex.check_delta_zero_fn(_dz, hidden=True)
+    capsys.readouterr()
+    assert not ex.check_delta_zero_fn(lambda m, o: np.sqrt(_dz(m, o)))
+    assert "square it" in capsys.readouterr().out
+    assert not ex.check_delta_zero_fn(lambda m, o: 1 / _dz(m, o))
+    assert "inverted" in capsys.readouterr().out
+    assert not ex.check_delta_zero_fn(lambda m, o: _dz(m, o, row=0))
+    assert "LAST row" in capsys.readouterr().out
+
+
+def test_chapter_8_design_check(capsys):
+    """8.3: a design below 0.69 that walks passes; walk3_hzd's own and a design without
+    an orbit are refused with the reason."""
+    assert ex.check_hzd_design((0.32, 0.3, 0.1), steps=6)
+    capsys.readouterr()
+    assert not ex.check_hzd_design((0.3, 0.3, 0.05), steps=6)
+    assert "not below 0.69" in capsys.readouterr().out
+    assert not ex.check_hzd_design((0.35, 0.3, 0.05), steps=6)
+    assert "no periodic orbit" in capsys.readouterr().out
+    assert not ex.check_hzd_design("fast")
 
 
 # -- chapter 5: the design and implement exercises ----------------------------------------
