@@ -1214,6 +1214,190 @@ def check_poles(poles, K):
     return _report(False, f"expected {len(ref)} poles, the eigenvalues of Az - Bz K")
 
 
+# -- chapter 5: LQR (design and implement) ----------------------------------------------
+SETTLING_SPEC = {"y0": (0.1, 0.2), "T_s": (0.25, 0.35), "v_bound": 40.0, "band": 0.02}
+
+
+def closed_loop_response(K, z0, T=1.5, dt=1e-3):
+    """Response of the linear closed loop z' = (Az - Bz K) z, v = -K z (2.119), (2.135).
+
+    Exact in the sampling (a matrix exponential per step), so it serves as the
+    reference for the settling-time exercise.
+
+    Parameters
+    ----------
+    K : array_like, shape (2, 4)
+        The gain.
+    z0 : array_like, shape (4,)
+        Initial error [rad, rad/s, rad, rad/s].
+    T : float, optional
+        Horizon [s].
+    dt : float, optional
+        Sample time [s].
+
+    Returns
+    -------
+    t : ndarray, shape (n,)
+        Sample times [s].
+    z : ndarray, shape (n, 4)
+        The states at the samples.
+    v : ndarray, shape (n, 2)
+        The inputs -K z [rad/s^2].
+    """
+    from scipy.linalg import expm
+    from ..control.lqr import linear_replacement_numeric
+    Az, Bz, _, _ = linear_replacement_numeric([2, 2])
+    K = np.asarray(K, float)
+    n = int(round(T / dt)) + 1
+    E = expm((Az - Bz @ K) * dt)
+    z = np.empty((n, 4))
+    z[0] = np.asarray(z0, float)
+    for i in range(1, n):
+        z[i] = E @ z[i - 1]
+    return np.arange(n) * dt, z, -z @ K.T
+
+
+def settling_time(t, y, band=0.02):
+    """The 2 % settling time: the first time after which |y| stays within band |y(0)|.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Sample times [s].
+    y : array_like, shape (n,)
+        The output, with the reference at 0.
+    band : float, optional
+        The band as a fraction of |y(0)|.
+
+    Returns
+    -------
+    float
+        The settling time [s]; inf if the output is still outside the band at t[-1].
+    """
+    t, y = np.asarray(t, float), np.abs(np.asarray(y, float))
+    outside = np.nonzero(y > band * y[0])[0]
+    if outside.size == 0:
+        return float(t[0])
+    if outside[-1] == len(t) - 1:
+        return float("inf")
+    return float(t[outside[-1] + 1])
+
+
+def check_lqr_settling(z_max, v_max, spec=None):
+    """Chapter 5: Bryson bounds whose LQR meets a settling-time and an effort spec.
+
+    Designs the LQR of the bounds (2.129)-(2.131), starts the linear closed loop from
+    an error y_i(0) = spec["y0"][i] in each output (at rest), and asks that each
+    output settle within 2 % by spec["T_s"][i] and that |v_i(t)| stay below
+    spec["v_bound"].  The feedback gives each output's settling time, peak effort,
+    omega_n and zeta, and says which way to move the bounds.
+
+    Parameters
+    ----------
+    z_max : sequence of float, length 4
+        Bounds [rad, rad/s, rad, rad/s].
+    v_max : sequence of float, length 2
+        Bounds [rad/s^2].
+    spec : dict, optional
+        Keys "y0" (two initial errors [rad]), "T_s" (two settling times [s]),
+        "v_bound" [rad/s^2] and "band"; SETTLING_SPEC by default.
+
+    Returns
+    -------
+    bool
+        True if the spec is met, False otherwise (the verdict is also printed).
+    """
+    from ..control.lqr import design
+    from ..errors import DesignError
+    spec = dict(SETTLING_SPEC if spec is None else spec)
+    z_max, bad = _array(z_max, (4,), "z_max")
+    if z_max is None:
+        return bad
+    v_max, bad = _array(v_max, (2,), "v_max")
+    if v_max is None:
+        return bad
+    try:
+        K = design([2, 2], z_max, v_max).K
+    except DesignError as e:
+        return _report(False, str(e))
+    ok, lines = True, []
+    for i, name in enumerate(("torso y1", "swing leg y2")):
+        z0 = np.zeros(4)
+        z0[2 * i] = spec["y0"][i]
+        t, z, v = closed_loop_response(K, z0)
+        ts = settling_time(t, z[:, 2 * i], spec["band"])
+        vpk = float(np.abs(v[:, i]).max())
+        k1, k2 = K[i, 2 * i], K[i, 2 * i + 1]
+        wn, zeta = np.sqrt(k1), k2 / (2 * np.sqrt(k1))
+        msg = (f"{name}: settles in {ts:.3f} s (spec {spec['T_s'][i]} s), peak |v| = "
+               f"{vpk:.1f} (limit {spec['v_bound']}); omega_n = {wn:.2f} rad/s, zeta = {zeta:.3f}")
+        if ts > spec["T_s"][i] and vpk > spec["v_bound"] * (1 + 1e-9):
+            msg += (" -- too slow AND too much effort: speed alone cannot fix it; lower zeta "
+                    "(raise the rate bound) so a smaller omega_n settles in time")
+        elif ts > spec["T_s"][i]:
+            msg += " -- too slow: raise omega_n = sqrt(v_max/y_max), or bring zeta nearer 0.8"
+        elif vpk > spec["v_bound"] * (1 + 1e-9):
+            msg += (" -- too much effort: the peak is omega_n^2 y0 at t = 0, so lower "
+                    "omega_n (v_max/y_max)")
+        ok &= ts <= spec["T_s"][i] and vpk <= spec["v_bound"] * (1 + 1e-9)
+        lines.append(msg)
+    return _report(ok, ("spec met" if ok else "spec not met") + ":\n  " + "\n  ".join(lines))
+
+
+def check_double_integrator_lqr(func):
+    """Chapter 5: a closed-form LQR (K, P) for one double-integrator block.
+
+    Calls ``func(q1, q2, r)`` for the block y'' = v with cost
+    q1 y^2 + q2 y'^2 + r v^2 and compares (K, P) with the Riccati solution (2.129)
+    and the gain (2.130); the feedback names the typical slips (a missing square
+    root, a P that is not the stabilizing root, K = P B instead of R^-1 B' P).
+
+    Parameters
+    ----------
+    func : callable
+        ``func(q1, q2, r) -> (K, P)`` with K of shape (2,) and P of shape (2, 2).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    from ..control.lqr import lqr
+    q1, q2, r = 100.0, 1.0, 1 / 400
+    try:
+        out = func(q1, q2, r)
+        K, P = out
+    except NotImplementedError:
+        return _report(False, "double_integrator_lqr is not implemented yet")
+    except Exception as e:       # the student's code: say what it raised
+        return _report(False, f"func({q1}, {q2}, {r}) raised {type(e).__name__}: {e}")
+    K, bad = _array(np.ravel(np.asarray(K, dtype=object)).tolist(), (2,), "K")
+    if K is None:
+        return bad
+    P, bad = _array(P, (2, 2), "P")
+    if P is None:
+        return bad
+    A, B = np.array([[0.0, 1.0], [0.0, 0.0]]), np.array([[0.0], [1.0]])
+    ref = lqr(A, B, np.diag([q1, q2]), [[r]])
+    if np.allclose(K, -ref.K.ravel(), rtol=1e-6):
+        return _report(False, "K has the wrong sign: the law is v = -K z, so K is positive")
+    if np.allclose(K, [q1 / r, np.sqrt(q2 / r + 2 * q1 / r)], rtol=1e-6):
+        return _report(False, "k1 = sqrt(q1/r): the (1,1) Riccati entry gives p12^2 = q1 r")
+    res = A.T @ P + P @ A - P @ B @ B.T @ P / r + np.diag([q1, q2])
+    if not np.allclose(P, P.T):
+        return _report(False, "P must be symmetric")
+    if np.abs(res).max() > 1e-6 * np.abs(P).max() * max(1.0, 1 / r):
+        return _report(False, f"P does not solve (2.129): residual {np.round(res, 4).tolist()}")
+    if np.any(np.linalg.eigvalsh(P) <= 0):
+        return _report(False, "P solves (2.129) but is not positive definite: take the "
+                              "positive roots (the stabilizing solution)")
+    if np.allclose(K, [P[0, 1], P[1, 1]], rtol=1e-6):
+        return _report(False, "K = R^-1 B' P (2.130): divide the last row of P by r")
+    if not np.allclose(K, ref.K.ravel(), rtol=1e-6):
+        return _report(False, "P is right but K is not R^-1 B' P = [p12, p22] / r (2.130)")
+    return _report(True, f"right at q = ({q1}, {q2}), r = {r}: K = {np.round(K, 4).tolist()}")
+
+
 # -- chapter 6: simulation ------------------------------------------------------------
 def check_rk4_limit(Ts_max, lam=-100.0):
     """Chapter 6: the largest RK4 step that is stable for a mode lam (1/s).
@@ -1270,6 +1454,130 @@ def check_step_period(T, gait_name="walk3"):
     return _check_scalar(T, "T", r.period, 1e-3, f"right: {r.period:.4f} s",
                          "walk long enough for the steps to converge, then read the last "
                          "step time (result.step_times[-1])")
+
+
+# -- chapter 6: simulation (implement and design) ------------------------------------
+def _rk4_reference(f, t, x, dt):
+    """One classical RK4 step, written out here so the check does not trust the student."""
+    k1 = f(t, x)
+    k2 = f(t + dt / 2, x + dt / 2 * k1)
+    k3 = f(t + dt / 2, x + dt / 2 * k2)
+    k4 = f(t + dt, x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+
+def check_rk4_step(func):
+    """Chapter 6: an implementation of one classical Runge-Kutta step.
+
+    Calls ``func(f, t, x, dt)`` on a forced, time-varying pendulum and compares the
+    result with the classical RK4 step; the feedback recognizes explicit Euler, the
+    midpoint rule, stages that forget to advance the time, and wrong weights.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(f, t, x, dt) -> x_next`` for dx/dt = f(t, x).
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    def f(t, x):
+        return np.array([x[1], -9.81 * np.sin(x[0]) - 0.3 * x[1] + 2.0 * np.cos(3.0 * t)])
+
+    t, x, dt = 0.4, np.array([0.7, -0.2]), 0.05
+    try:
+        got = func(f, t, x.copy(), dt)
+    except NotImplementedError:
+        return _report(False, "the RK4 step is not implemented yet")
+    except Exception as e:       # the student's code: say what it raised
+        return _report(False, f"func(f, {t}, {x.tolist()}, {dt}) raised {type(e).__name__}: {e}")
+    got, bad = _array(got, (2,), "the new state")
+    if got is None:
+        return bad
+    ref = _rk4_reference(f, t, x, dt)
+    if np.allclose(got, ref, rtol=1e-12, atol=1e-14):
+        return _report(True, f"right: one RK4 step from t = {t} gives {np.round(got, 6).tolist()}")
+    k1 = f(t, x)
+    if np.allclose(got, x + dt * k1, rtol=1e-12):
+        return _report(False, "that is explicit Euler, x + dt f(t, x): add the stages k2, k3, k4")
+    if np.allclose(got, x + dt * f(t + dt / 2, x + dt / 2 * k1), rtol=1e-12):
+        return _report(False, "that is the midpoint rule (second order): RK4 has four stages")
+    frozen = _rk4_reference(lambda _t, y: f(t, y), t, x, dt)
+    if np.allclose(got, frozen, rtol=1e-12):
+        return _report(False, "the stages must be evaluated at t + dt/2, t + dt/2 and t + dt, "
+                              "not all at t: the forcing depends on time")
+    return _report(False, "not the classical step x + dt/6 (k1 + 2 k2 + 2 k3 + k4), with "
+                          "k2 = f(t + dt/2, x + dt/2 k1), k3 = f(t + dt/2, x + dt/2 k2), "
+                          "k4 = f(t + dt, x + dt k3)")
+
+
+TORSO_TARGET_SPEED = 0.9
+
+
+def torso_walk(torso, steps):
+    """Walk ``walk3`` with its torso lean changed, from the design's start.
+
+    Parameters
+    ----------
+    torso : float
+        Torso lean the virtual constraints hold [rad].
+    steps : int
+        The most steps to walk.
+
+    Returns
+    -------
+    WalkResult
+        The walk.
+    """
+    from ..gait.registry import build, spec
+    g = spec("walk3").gait(torso=float(torso))
+    return build(g).walk(steps, g["q0"], g["dq0"], progress=False)
+
+
+def check_torso_speed(torso, target=TORSO_TARGET_SPEED, steps=None):
+    """Chapter 6: a torso lean for ``walk3`` that walks at a target speed within 5 %.
+
+    Walks ``walk3`` with the lean changed (20 steps; 12 under ``bc.FAST``) and
+    compares the speed of the last step (its length over its duration) with the
+    target; the feedback says whether the robot fell and which way to lean.
+
+    Parameters
+    ----------
+    torso : float
+        The student's torso lean [rad], between 0 and 0.6.
+    target : float, optional
+        Target speed [m/s].
+    steps : int, optional
+        Steps to walk.
+
+    Returns
+    -------
+    bool
+        True if the answer is right, False otherwise (the verdict is also printed).
+    """
+    import os
+    FAST = os.environ.get("BIPED_COURSE_FAST") == "1"      # bc.FAST, read without importing upwards
+    torso, bad = _scalar(torso, "torso")
+    if torso is None:
+        return bad
+    if not 0.0 <= torso <= 0.6:
+        return _report(False, f"torso = {torso} rad: choose a lean between 0 and 0.6 rad "
+                              "(is it in degrees?)")
+    steps = (12 if FAST else 20) if steps is None else int(steps)
+    r = torso_walk(torso, steps)
+    if r.n_steps < steps:
+        return _report(False, f"with torso = {torso} rad the walk stops after {r.n_steps} "
+                              f"steps ({r.stop_reason}); a lean too far back cannot walk")
+    v = float(r.step_lengths[-1] / r.step_times[-1])
+    err = v / target - 1
+    if abs(err) <= 0.05:
+        return _report(True, f"right: {v:.3f} m/s in step {steps}, {100 * err:+.1f} % off "
+                             f"{target} m/s")
+    way = "further forward (larger)" if v < target else "further back (smaller)"
+    return _report(False, f"the last step walks at {v:.3f} m/s, {100 * err:+.1f} % off {target} "
+                          f"m/s: lean the torso {way}")
 
 
 # -- chapter 7: Poincare ----------------------------------------------------------------
