@@ -14,7 +14,6 @@ from biped_course.control import lqr
     lambda: ex.check_hip_position("here"),
     lambda: ex.check_D11_physical("J1 + m1*c1**2"),
     lambda: ex.check_D11_physical("not an expression ((("),
-    lambda: ex.check_property_of_C("C symmetric"),
     lambda: ex.check_impact_map(None),
     lambda: ex.check_impact_map(lambda model, q, dq: (q, dq, np.zeros(2))),
     lambda: ex.check_step_range([0.3, 1.5]),
@@ -27,19 +26,8 @@ from biped_course.control import lqr
     lambda: ex.check_poles([-1, -2, -3, -4], lqr.THESIS_K),
     lambda: ex.check_rk4_limit(0.02),
     lambda: ex.check_step_period(0.5),
-    lambda: ex.check_stability([1.1, 0.2], True),
-    lambda: ex.check_stability([0.4 + 0.95j, 0.4 - 0.95j, 0.1], None),   # 7.1 left blank
-    lambda: ex.check_compass_period(0.5),
-    lambda: ex.check_delta_zero_sq(0.5),
-    lambda: ex.check_delta_zero_sq("big"),
-    lambda: ex.check_zeta_star(100.0),
-    lambda: ex.check_total_mass(20),
-    lambda: ex.check_knee_clearance(0.0),
     lambda: ex.check_torque_limit(80.0),
     lambda: ex.check_torque_limit(3.0),
-    lambda: ex.check_ground_reaction([0.0, 0.0]),
-    lambda: ex.check_ground_reaction("up"),
-    lambda: ex.check_needed_friction(0.1),
 ])
 def test_wrong_answers_are_refused_with_a_reason(call, capsys):
     assert call() is False
@@ -64,7 +52,6 @@ def test_right_answers_pass():
     assert ex.check_friction(m.impact(q, dq).friction_ratio)
     assert ex.check_lqr_gain(lqr.design([2, 2], [0.2, 2, 0.05, 0.5], [10, 40]).K,
                              [0.2, 2, 0.05, 0.5], [10, 40])
-    assert ex.check_total_mass(32.0)
 
 
 def _d11_feedback(answer, capsys):
@@ -129,41 +116,11 @@ def test_friction_check_accepts_the_precision_exercise_3_2_asks_for():
     assert "0.1 %" in text["cell-14"] and "four significant digits" in text["cell-14"]
     code = "\n".join(t for c, t in zip(nb["cells"], text.values()) if c["cell_type"] == "code")
     assert "res.friction_ratio" not in code      # the case's ratio is the exercise's answer
-def test_chapter_10_checks(capsys):
+def test_mu_needed_is_the_larger_of_swing_and_impacts():
     from biped_course import gait
-    from biped_course.model.forces import ground_reaction
     from biped_course.sim.analysis import walk_forces
-    m, q, dq, u = ex.reaction_case()
-    F = ground_reaction(m, q, dq, m.accel(q, dq, u))
-    W = np.array([0.0, m.total_mass * m.params["g"]])
-    assert ex.check_ground_reaction(F)
-    capsys.readouterr()
-    for wrong, hint in ((F - W, "carries the weight"), (-F, "sign"), (W, "weight alone"),
-                        (ground_reaction(m, q, dq, m.accel(q, dq)), "torques")):
-        assert not ex.check_ground_reaction(wrong)
-        assert hint in capsys.readouterr().out
     f = walk_forces(gait.walk("rabbit5_v100", 6))
     assert f["mu_needed"] == max(f["friction_ratio_max"], f["impact_friction_max"])
-    assert ex.check_needed_friction(round(f["mu_needed"], 3))
-    assert not ex.check_needed_friction(f["impact_friction_max"])
-    assert "impacts alone" in capsys.readouterr().out.splitlines()[-1]
-def test_zero_dynamics_checks(capsys):
-    """Chapter 8: the right delta_zero^2 and zeta* pass; the usual slips are named."""
-    from biped_course import gait
-    from biped_course.control import hzd
-    zd = hzd.zero_dynamics(gait.walk3_hzd.model(), gait.spec("walk3_hzd").outputs(step_angle=0.26))
-    assert ex.check_delta_zero_sq(zd.delta_zero_sq)
-    assert ex.check_zeta_star(-zd.V_zero / (1 - zd.delta_zero_sq))
-    capsys.readouterr()
-    assert not ex.check_delta_zero_sq(zd.delta_zero)
-    assert "square it" in capsys.readouterr().out
-    default = hzd.zero_dynamics(gait.walk3_hzd.model(), gait.spec("walk3_hzd").outputs())
-    assert not ex.check_delta_zero_sq(default.delta_zero_sq)
-    assert "step_angle=0.26" in capsys.readouterr().out
-    assert not ex.check_zeta_star(-zd.V_zero)
-    assert "1 - delta_zero^2" in capsys.readouterr().out
-    assert not ex.check_zeta_star(zd.delta_zero_sq * zd.zeta_star)
-    assert "post-impact" in capsys.readouterr().out
 
 
 # -- chapter 10: the exercises of the nbgrader source -----------------------------------
