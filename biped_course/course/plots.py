@@ -97,9 +97,11 @@ def _fig(nrows, ncols=1, **kw):
     return plt.subplots(nrows, ncols, **kw)
 
 
-def _impact_lines(ax, res):
-    for t in res.impact_times:
-        ax.axvline(t, color="0.8", lw=0.8, zorder=0)
+def _impacts(ax, times, label=True, color="0.75"):
+    """Grey vertical lines at the impact times (the first labelled "impact")."""
+    for j, t in enumerate(times):
+        ax.axvline(t, color=color, lw=0.8, zorder=0,
+                   label="impact" if (label and j == 0) else None)
 
 
 def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
@@ -136,7 +138,7 @@ def walk_signals(res, which=("q", "dq", "M", "y"), axes=None):
         if w == "M":
             for i in range(res.u.shape[1]):
                 ax.plot(res.t, res.u[:, i], "--", lw=1, label=f"u{i + 1} (saturated)")
-        _impact_lines(ax, res)
+        _impacts(ax, res.impact_times, label=False, color="0.8")
         ax.set_ylabel(units[w])
         ax.legend(loc="upper right", fontsize=7, ncol=2)
         ax.grid(alpha=0.3)
@@ -379,12 +381,6 @@ def _forces_of(report_or_forces):
     from ..errors import SimulationError
     raise SimulationError("give a Feasibility report (analysis.feasibility) or the dict "
                           "of analysis.walk_forces")
-
-
-def _impacts(ax, times, label=True):
-    for j, t in enumerate(times):
-        ax.axvline(t, color="0.75", lw=0.8, zorder=0,
-                   label="impact" if (label and j == 0) else None)
 
 
 def ground_reaction(report_or_forces, mu=None, axes=None):
