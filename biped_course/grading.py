@@ -34,6 +34,7 @@ import time
 from pathlib import Path
 
 from .errors import GradingError
+from .site import kernel_env
 
 #: the repository the package was loaded from
 REPOSITORY = Path(__file__).resolve().parent.parent
@@ -372,8 +373,6 @@ def grade_notebook(path, root=None, timeout=60.0, fast=True):
             tags.remove("raises-exception")
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
-    env_fast = os.environ.get("BIPED_COURSE_FAST")
-    os.environ["BIPED_COURSE_FAST"] = "1" if fast else "0"
     died = None
     client = NotebookClient(
         nb, timeout=float(timeout), kernel_name="python3", allow_errors=True,
@@ -383,16 +382,11 @@ def grade_notebook(path, root=None, timeout=60.0, fast=True):
                           "traceback": []},
         resources={"metadata": {"path": str(root / "notebooks")}})
     try:
-        client.execute()
+        client.execute(env=kernel_env(fast))
     except DeadKernelError as exc:
         died = f"the kernel died ({exc})"
     except Exception as exc:                    # noqa: BLE001 - report, don't crash
         died = f"the notebook could not be run ({type(exc).__name__}: {exc})"
-    finally:
-        if env_fast is None:
-            os.environ.pop("BIPED_COURSE_FAST", None)
-        else:
-            os.environ["BIPED_COURSE_FAST"] = env_fast
     ran = {_nbgrader(c).get("grade_id"): c for c in nb.cells if c.cell_type == "code"}
     exercises = []
     for test in tests:
