@@ -387,9 +387,10 @@ BENCHMARKS += [bench_walk10_dof3, bench_walk10_dof5, bench_rk4_dof3]
 # ---------------------------------------------------------------------------
 def _cold_walk(dof):
     """Wall time of ``python -m biped_course walk --dof N --steps 10`` in a fresh
-    process with an empty cache (default kernel mode: the first walk runs the numpy
-    closed loop while the kernel compiles in the background); waits for that
-    background compile to finish, so it does not load the next measurement."""
+    process with an empty cache, in the default kernel mode: the kernel compiled at
+    install time and the shipped model (without them, the first walk derives the model
+    and runs the numpy closed loop while the kernel compiles in the background).  Waits
+    for any background compile to finish, so it does not load the next measurement."""
     with tempfile.TemporaryDirectory() as d:
         env = {**os.environ, "BIPED_COURSE_CACHE": d, "BIPED_COURSE_KERNEL": "auto"}
         env.pop("BIPED_COURSE_NO_NUMBA", None)
@@ -414,8 +415,8 @@ def _cold_entry(dof, name):
     w.walk(2, w.gait["q0"], w.gait["dq0"])
     warm = _best(lambda: w.walk(10, w.gait["q0"], w.gait["dq0"]), repeat=3)
     return _entry(f"cold_walk10_dof{dof}", cold, f"warm walk10_dof{dof}", warm,
-                  "fresh process, empty cache: imports, derive, codegen and the numpy "
-                  "closed loop while the kernel compiles in the background")
+                  "fresh process, empty cache: imports, the shipped model into the cache "
+                  "and the walk on the kernel compiled at install time")
 
 
 def bench_cold_walk10_dof3():

@@ -48,7 +48,10 @@ def build_parser():
 
     g = sub.add_parser("generate", help="write a model as standalone modules (thesis 3.2)")
     _model_args(g)
-    g.add_argument("--out", required=True, help="output folder")
+    g.add_argument("--out", help="output folder (required unless --shipped)")
+    g.add_argument("--shipped", action="store_true",
+                   help="instead, derive again the models the package ships generated "
+                        "(biped_course/model/generated/), after a change to the derivation")
     g.add_argument("--no-cse", action="store_true", help="write expressions in full")
     g.add_argument("--outputs", default="thesis", choices=[*OutputFamily.kinds(), "none"],
                    help="the outputs written as outputs.py (default: the thesis's)")
@@ -346,8 +349,14 @@ def _run(args):
         return _release(args)
     if args.command == "grade":
         return _grade(args)
-    if args.command == "generate":
+    if args.command == "generate" and args.shipped:
+        from .model.loader import write_shipped
+        files = [str(f) for f in write_shipped()]
+        print(to_json({"files": files}) if args.json else "\n".join(files))
+    elif args.command == "generate":
         from .model.symbolic import derive
+        if not args.out:
+            raise SystemExit2("generate: --out FOLDER is required (or --shipped)")
         _writable_folder(args.out)
         sym = derive(args.dof, convention=args.convention, coords=args.coords)
         outputs = None

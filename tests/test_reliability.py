@@ -35,11 +35,16 @@ def run(*args, env=None, **kw):
 # ---------------------------------------------------------------------------
 # the disk cache verifies itself
 # ---------------------------------------------------------------------------
+# the kernel compiled just in time, whose numba cache lives in the disk cache (the
+# install's ahead-of-time kernel is a module of the package, not a cache file)
+JIT = {"BIPED_COURSE_NO_AOT": "1"}
+
+
 @pytest.fixture(scope="module")
-def warm_cache():
-    """The session's cache with walk3's model and compiled kernel in it."""
-    gait.walk("walk3", 1)
-    return codegen.cache_root()
+def warm_cache(jit_cache):
+    """A cache with walk3's model and the just-in-time kernel in it (conftest.py)."""
+    assert jit_cache["ready"], "the background compile did not finish in 3 minutes"
+    return jit_cache["root"]
 
 
 @pytest.fixture
@@ -63,7 +68,7 @@ PROBE = ("import json, warnings, numpy as np, biped_course as bc\n"
 
 def probe(root):
     out = subprocess.run([sys.executable, "-c", PROBE], capture_output=True, text=True,
-                         env={**os.environ, "BIPED_COURSE_CACHE": str(root)})
+                         env={**os.environ, **JIT, "BIPED_COURSE_CACHE": str(root)})
     assert out.returncode == 0, out.stderr
     return json.loads(out.stdout.strip().splitlines()[-1]), out.stderr
 
@@ -127,7 +132,7 @@ def test_a_broken_numba_cache_is_recompiled(cache_copy, which):
             "P = np.array([[0, 0], [0.1, 0.9], [0.3, -0.01], [0.0, 1.3]])\n"
             "print(w.kern.check_fall(P, 2, 1, 0.5, 1e-3, 0.05))\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         env={**os.environ, "BIPED_COURSE_CACHE": str(root)})
+                         env={**os.environ, **JIT, "BIPED_COURSE_CACHE": str(root)})
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["2"]              # the swing foot through the ground
     warned = cache_warnings(out.stderr)
@@ -140,7 +145,8 @@ def test_cache_info_and_clear(cache_copy):
     info = strict_json(run("cache", "--info", "--json", env=env).stdout)
     assert info["root"] == str(root) and info["code"] == codegen.source_hash()
     mine = [e for e in info["entries"] if e["model"] == "dof3_shape_physical" and e["current"]]
-    assert mine and mine[0]["files"] >= 4 and mine[0]["bytes"] > 10_000
+    # the three generated modules (copied from the shipped model: no pickle, not derived)
+    assert mine and mine[0]["files"] >= 3 and mine[0]["bytes"] > 5_000
     (root / "notes.txt").write_text("not ours")
     out = run("cache", "--clear", "--json", env=env)
     assert out.returncode == 0 and strict_json(out.stdout)["removed"] >= 1

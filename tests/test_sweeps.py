@@ -1,10 +1,5 @@
 """Sweeps on any executor (serial, local processes, a Dask cluster) give the serial
-result; the cold start walks at once and the compiled kernel takes over later."""
-import json
-import os
-import subprocess
-import sys
-import time
+result."""
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -71,35 +66,3 @@ def test_sweep_chunks_and_keeps_order():
 def test_sweep_rejects_what_is_not_an_executor(bad):
     with pytest.raises(errors.SimulationError, match="executor="):
         resolve_executor(bad)
-
-
-def test_cold_start_walks_at_once_and_the_kernel_takes_over(tmp_path):
-    """An empty cache, the default kernel mode: the first walk runs the numpy closed
-    loop while the kernel compiles in the background; once it is ready the same walk
-    runs compiled and gives the same steps."""
-    env = {**os.environ, "BIPED_COURSE_CACHE": str(tmp_path), "BIPED_COURSE_KERNEL": "auto"}
-    env.pop("BIPED_COURSE_NO_NUMBA", None)
-    code = ("import json, biped_course as bc\n"
-            "from biped_course import gait\n"
-            "w = gait.build('walk3'); r = w.walk(3, w.gait['q0'], w.gait['dq0'])\n"
-            "print(json.dumps({'compiled': w.compiled, 'x': r.x_final.tolist(),"
-            " 'T': r.step_times.tolist()}))\n")
-    first = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                           text=True, timeout=120)
-    assert first.returncode == 0, first.stderr
-    a = json.loads(first.stdout)
-    assert a["compiled"] is False                      # walked without waiting
-    ready = list((tmp_path / "kernels").glob("*.ready"))
-    for _ in range(360):                               # the background compile
-        ready = list((tmp_path / "kernels").glob("*.ready"))
-        if ready:
-            break
-        time.sleep(0.5)
-    assert ready, "the background compile did not finish in 3 minutes"
-    second = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
-                            text=True, timeout=120)
-    assert second.returncode == 0, second.stderr
-    b = json.loads(second.stdout)
-    assert b["compiled"] is True
-    np.testing.assert_allclose(b["T"], a["T"], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(b["x"], a["x"], rtol=0, atol=1e-8)

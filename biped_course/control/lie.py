@@ -194,19 +194,8 @@ def linear_replacement(r):
     DesignError
         If a relative degree is below 1.
     """
-    r = [int(r)] if isinstance(r, (int, sp.Integer)) else [int(v) for v in r]
-    if any(v < 1 for v in r):
-        raise DesignError(f"relative degrees must be >= 1, got {r}")
-    n, m = sum(r), len(r)
-    Az, Bz, Cz = sp.zeros(n, n), sp.zeros(n, m), sp.zeros(m, n)
-    start = 0
-    for i, ri in enumerate(r):
-        for j in range(ri - 1):
-            Az[start + j, start + j + 1] = 1
-        Bz[start + ri - 1, i] = 1
-        Cz[i, start] = 1
-        start += ri
-    return Az, Bz, Cz, sp.zeros(m, m)
+    from .lqr import linear_replacement_numeric
+    return tuple(sp.Matrix(M.astype(int)) for M in linear_replacement_numeric(r))
 
 
 def biped_vector_fields(sym):

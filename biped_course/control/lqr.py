@@ -11,10 +11,10 @@ rule (2.131): Q = diag(1 / z_max^2), R = diag(1 / v_max^2).
 """
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import solve_continuous_are
 
 from ..errors import DesignError
 
@@ -129,6 +129,7 @@ def lqr(A, B, Q, R, N=None):
     N = np.zeros((n, m)) if N is None else np.asarray(N, float)
     if N.shape != (n, m):
         raise DesignError(f"N has shape {N.shape}, expected {(n, m)}")
+    from scipy.linalg import solve_continuous_are     # (scipy.linalg: 0.4 s to import)
     P = solve_continuous_are(A, B, Q, R, s=N)
     K = np.linalg.solve(R, B.T @ P + N.T)
     poles = np.linalg.eigvals(A - B @ K)
@@ -137,6 +138,10 @@ def lqr(A, B, Q, R, N=None):
 
 def linear_replacement_numeric(r):
     """(Az, Bz, Cz, Dz) of (2.115) as numpy arrays, for relative degrees r.
+
+    One chain of r_i integrators per output, z = [y1, y1', ..., y2, y2', ...] (2.121);
+    :func:`~biped_course.control.lie.linear_replacement` gives the same matrices in
+    sympy.
 
     Parameters
     ----------
@@ -153,8 +158,18 @@ def linear_replacement_numeric(r):
     DesignError
         If a relative degree is below 1.
     """
-    from .lie import linear_replacement
-    return tuple(np.array(M, dtype=float) for M in linear_replacement(r))
+    r = [int(r)] if isinstance(r, numbers.Integral) else [int(v) for v in r]
+    if any(v < 1 for v in r):
+        raise DesignError(f"relative degrees must be >= 1, got {r}")
+    n, m = sum(r), len(r)
+    Az, Bz, Cz = np.zeros((n, n)), np.zeros((n, m)), np.zeros((m, n))
+    start = 0
+    for i, ri in enumerate(r):
+        Az[start:start + ri - 1, start + 1:start + ri] += np.eye(ri - 1)
+        Bz[start + ri - 1, i] = 1.0
+        Cz[i, start] = 1.0
+        start += ri
+    return Az, Bz, Cz, np.zeros((m, m))
 
 
 def design(r, z_max, v_max, N=None):

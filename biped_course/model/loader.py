@@ -15,8 +15,9 @@ from .numeric import PARTS, NumericModel
 def ensure_generated(dof, coords, convention, losses=False):
     """Load the generated modules of a model, generating them first if missing.
 
-    On a cache miss the model is derived with sympy and its modules are written to
-    the disk cache first.
+    On a cache miss the modules are written to the disk cache first: copied from the
+    package when it ships them for this derivation code
+    (:func:`~biped_course.model.codegen.shipped_sources`), else derived with sympy.
 
     Parameters
     ----------
@@ -42,11 +43,73 @@ def ensure_generated(dof, coords, convention, losses=False):
     check_convention(convention)
     dof = check_dof(dof, coords)
 
+    key = codegen.model_key(dof, coords, convention, losses)
+
     def sources():
-        from .symbolic import derive
-        return derive(dof, convention=convention, coords=coords, losses=losses).part_sources()
-    return codegen.cached_modules(codegen.model_key(dof, coords, convention, losses), PARTS,
-                                  sources)
+        shipped = codegen.shipped_sources(key)
+        return derived_sources(dof, coords, convention, losses) if shipped is None else shipped
+    return codegen.cached_modules(key, PARTS, sources)
+
+
+def derived_sources(dof, coords="shape", convention="physical", losses=False):
+    """Derive a model with sympy and generate its modules' sources.
+
+    Parameters
+    ----------
+    dof, coords, convention, losses
+        The model, as for :func:`ensure_generated`.
+
+    Returns
+    -------
+    dict
+        Part name -> module source.
+    """
+    from .symbolic import derive
+    return derive(dof, convention=convention, coords=coords, losses=losses).part_sources()
+
+
+#: the models shipped generated (:func:`write_shipped`), as (dof, coords, convention,
+#: losses): those of the registered walkers, and the physical ones with joint losses
+SHIPPED_MODELS = ((3, "shape", "physical", False), (3, "shape", "physical", True),
+                  (3, "shape", "thesis", False), (5, "shape", "physical", False),
+                  (5, "shape", "physical", True), (5, "shape", "thesis", False))
+
+
+def write_shipped(folder=None):
+    """Derive the models of :data:`SHIPPED_MODELS` and write them for the package.
+
+    They go, with a manifest, into the package's ``model/generated/`` folder (or
+    ``folder``).  Run it (``python -m biped_course generate --shipped``) after changing the
+    derivation code; a test fails until it is run.
+
+    Parameters
+    ----------
+    folder : path, optional
+        The destination; :data:`~biped_course.model.codegen.SHIPPED` by default.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written.
+    """
+    import hashlib
+    import json
+    from pathlib import Path
+    folder = Path(codegen.SHIPPED if folder is None else folder)
+    models, files = {}, []
+    for dof, coords, convention, losses in SHIPPED_MODELS:
+        key = codegen.model_key(dof, coords, convention, losses)
+        srcs = derived_sources(dof, coords, convention, losses)
+        models[key] = {}
+        for part in PARTS:
+            f = folder / key / f"{part}.py"
+            codegen.write_atomic(f, srcs[part])
+            models[key][part] = hashlib.sha256(srcs[part].encode()).hexdigest()
+            files.append(f)
+    manifest = folder / "manifest.json"
+    codegen.write_atomic(manifest, json.dumps({"source_hash": codegen.source_hash(),
+                                               "models": models}, indent=1) + "\n")
+    return [*files, manifest]
 
 
 def numeric_model(dof, params=None, coords="shape", convention="physical", losses=False):

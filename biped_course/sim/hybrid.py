@@ -14,7 +14,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from ..errors import NoImpactError, SimulationError
 
@@ -324,6 +323,7 @@ class HybridSystem:
         return done("timeout", t, x)
 
     def _phase_ivp(self, x0, t0, Ts, t_max, method, rtol, atol):
+        from scipy.integrate import solve_ivp        # (0.5 s to import; RK4 needs none)
         f, g = self.flow, self.guard
         t_end = t0 + t_max
         segments = []

@@ -2,23 +2,30 @@
 
 :mod:`.kernel_template` holds the RK4 integration of a swing phase under the
 IO-linearizing LQR controller, written once for every planar chain: a model enters as
-the arrays of its planar structure (:func:`model_arrays`).  :func:`kernel` copies the
-template into the disk cache (``<cache>/kernels/kernel_<hash of the template>.py``) and
-imports it from there; numba compiles it once per machine, for every model at once.
+the arrays of its planar structure (:func:`model_arrays`).
 
-A compile takes a while (tens of seconds on a small machine), so by default
+Installing the package compiles the template ahead of time (:mod:`.aot`) into an
+extension module, which :func:`kernel` loads at once: the first walk on a fresh machine
+runs compiled, with nothing to wait for.  Where there is no such module (the build
+failed, the template changed since the install, or ``BIPED_COURSE_NO_AOT=1``), numba
+compiles the template just in time: :func:`kernel` copies it into the disk cache
+(``<cache>/kernels/kernel_<hash of the template>.py``) and imports it from there, and
+numba compiles it once per machine, for every model at once.
+
+That compile takes a while (tens of seconds on a small machine), so by default
 (``BIPED_COURSE_KERNEL=auto``) a walk never waits for it: when the compiled kernel is
 not ready, :func:`ready_kernel` starts the compilation in a background process and
 returns None, and the walker runs the same closed loop in numpy meanwhile.  Later
 walks use the compiled kernel as soon as it is there.  ``BIPED_COURSE_KERNEL=wait``
 compiles in the foreground instead (the tests use it, so every run takes one path);
-``python`` never compiles.  Without numba (or with BIPED_COURSE_NO_NUMBA=1) the
-template runs as plain Python.
+``python`` never uses a compiled kernel.  Without numba (or with BIPED_COURSE_NO_NUMBA=1)
+the template runs as plain Python.
 """
 from __future__ import annotations
 
-import hashlib
+import importlib
 import os
+import types
 import subprocess
 import sys
 import time
@@ -27,13 +34,14 @@ from pathlib import Path
 import numpy as np
 
 from ..model import codegen
+from . import aot
 
 #: the kernel's status codes (:data:`kernel_template.RUNNING` ...)
 STATUS = {0: "running", 1: "impact", 2: "fall", 3: "timeout", 4: "singular", 5: "diverged"}
 
 TEMPLATE = Path(__file__).with_name("kernel_template.py")
 MODES = ("auto", "wait", "python")
-_STATE = {"module": None, "spawned": False}
+_STATE = {"module": None, "spawned": False, "aot": None}
 
 
 def mode():
@@ -58,22 +66,52 @@ def mode():
 
 def _paths():
     template = TEMPLATE.read_text()
-    stem = f"kernel_{hashlib.sha1(template.encode()).hexdigest()[:10]}"
+    stem = f"kernel_{aot.template_hash(template)}"
     folder = codegen.cache_root() / "kernels"
     return template, folder / f"{stem}.py", folder / f"{stem}.ready", folder / f"{stem}.lock"
 
 
-def kernel():
-    """Load the kernel module (each function compiled on its first call).
-
-    It is wrapped so that a broken numba cache is recompiled (:class:`SafeKernel`).
+def aot_kernel():
+    """The kernel compiled when the package was installed, or None.
 
     Returns
     -------
-    SafeKernel
+    types.SimpleNamespace or None
+        The extension module's functions (those of :data:`.aot.EXPORTS`), with
+        ``COMPILED = True`` and ``AOT`` its file; None when there is no module built from
+        this template, or ``BIPED_COURSE_NO_AOT`` or ``BIPED_COURSE_NO_NUMBA`` is set.
+    """
+    if os.environ.get("BIPED_COURSE_NO_AOT") or os.environ.get("BIPED_COURSE_NO_NUMBA"):
+        return None
+    if _STATE["aot"] is None:
+        try:
+            mod = importlib.import_module(f"{__package__}.{aot.module_name()}")
+        except ImportError:
+            _STATE["aot"] = False
+        else:
+            _STATE["aot"] = types.SimpleNamespace(
+                **{f: getattr(mod, f) for f in aot.EXPORTS}, COMPILED=True,
+                AOT=mod.__file__)
+    return _STATE["aot"] or None
+
+
+def kernel():
+    """The kernel: compiled at install time, else just in time.
+
+    The install's module (:func:`aot_kernel`) when there is one; else the template,
+    compiled by numba just in time (each function on its first call).
+    The just-in-time module is wrapped so that a broken numba cache is recompiled
+    (:class:`SafeKernel`).
+
+    Returns
+    -------
+    types.SimpleNamespace or SafeKernel
         Its functions: ``flow``, ``rk4_phase``, ``check_fall``, ``D``, ``h``,
         ``positions`` ...
     """
+    k = aot_kernel()
+    if k is not None:
+        return k
     if _STATE["module"] is None:
         template, path, _, _ = _paths()
         name = f"biped_course_gen.kernels.{path.stem}"
@@ -88,10 +126,10 @@ def is_ready():
     Returns
     -------
     bool
-        True when a compilation finished on this machine (a marker file beside the
-        kernel), or numba is not used.
+        True when the kernel was compiled at install time, a compilation finished on
+        this machine (a marker file beside the kernel), or numba is not used.
     """
-    if os.environ.get("BIPED_COURSE_NO_NUMBA"):
+    if os.environ.get("BIPED_COURSE_NO_NUMBA") or aot_kernel() is not None:
         return True
     return _paths()[2].exists()
 
@@ -151,31 +189,7 @@ def compile_now():
         The seconds the compilation took.
     """
     t0 = time.perf_counter()
-    k = kernel()
-    n, m = 3, 2
-    A = np.eye(n)
-    arrays = (A, np.zeros(n), np.eye(n), np.eye(n), np.zeros(n), np.zeros((n + 1, n)),
-              np.zeros((n, n)))
-    ctrl = (np.ones((n, m)), np.ones((m, n)), np.ones((m, 2)), np.zeros(n),
-            np.array([0.0, 0.0, 1.0]), np.ones((m, 2 * m)), np.zeros(m), 1e8, np.zeros((0, 0)))
-    x = np.r_[np.full(n, 3.0), np.zeros(n)]
-    out = np.empty(4 * m + 1)
-    k.flow(x, *arrays, *ctrl, out)
-    T, X, CO = np.empty(8), np.empty((8, 2 * n)), np.empty((8, 4 * m + 1))
-    k.rk4_phase(x, 1e-3, 2e-3, *arrays, *ctrl, 1, 1, 0.0, 0.5, 1e-3, False, 1e3, T, X, CO)
-    k.check_fall(np.zeros((n + 1, 2)), 1, 1, 0.5, 1e-3, 0.0)
-    k.D(x[:n], A, arrays[1], arrays[2], arrays[3])
-    k.h(x[:n], x[n:], A, arrays[1], arrays[2], arrays[4], arrays[6])
-    k.positions(x[:n], A, arrays[1], arrays[5])
-    k.accel(x[:n], x[n:], np.zeros(m), A, arrays[1], arrays[2], arrays[3], arrays[4],
-            arrays[6], ctrl[0])
-    k.energy(x[:n], x[n:], A, arrays[1], arrays[2], arrays[3], arrays[4])
-    P = np.ascontiguousarray(np.column_stack([A, arrays[2], arrays[3], arrays[6], arrays[1],
-                                              arrays[4]]))
-    k.api_D(x[:n], P)
-    k.api_h(x[:n], x[n:], P)
-    k.api_accel(x[:n], x[n:], np.zeros(m), P, ctrl[0])
-    k.api_energy(x[:n], x[n:], P)
+    aot.exercise(kernel())
     _, _, ready, lock = _paths()
     codegen.write_atomic(ready, f"{time.perf_counter() - t0:.1f} s\n")
     lock.unlink(missing_ok=True)

@@ -22,7 +22,6 @@ from ..control.controller import Controller
 from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
 from ..model.numeric import as_state
 from .hybrid import HybridSystem, Phase, check_method, jacobian, rk4_step
-from . import kernel_template
 from .kernel import STATUS, kernel, model_arrays, ready_kernel
 from .outcomes import Outcome, StopReason
 
@@ -620,6 +619,7 @@ class Walker:
                 self.ground_tol, self.x_dead)
         if self.engine is not None:
             return int(self.engine.check_fall(*args))
+        from . import kernel_template         # (imports numba, when it is installed)
         fn = getattr(kernel_template.check_fall, "py_func", kernel_template.check_fall)
         return int(fn(*args))
 
