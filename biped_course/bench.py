@@ -373,7 +373,9 @@ def bench_rk4_dof3(steps=10):
                                                  w.speed_limit, T, X, CO)
             x = w.reset(xe)
     base = _best(kernel_only, repeat=3)
-    backend = "numba" if getattr(w.kern, "COMPILED", False) else "pure Python (no numba)"
+    backend = ("numba, compiled at install" if getattr(w.kern, "AOT", None) else
+               "numba, just in time" if getattr(w.kern, "COMPILED", False) else
+               "pure Python (no numba)")
     return _entry("rk4_dof3", ours, "the compiled loop", base,
                   f"kernel backend: {backend}; {kernel_template.__name__}, one kernel for "
                   "every model")

@@ -189,3 +189,28 @@ def test_cost_of_transport_by_hand():
     d = res.stance_x_final - res.stance_x[0]
     assert gait.cost_of_transport(res) == pytest.approx(work / (m.total_mass * m.params["g"] * d),
                                                         rel=1e-9)
+
+
+def test_damping_searches_side_by_side_equal_the_serial_ones():
+    """gait.damping_limits runs its bisections on a process pool; each is
+    gait.largest_damping run in this process, bracket and walks alike.  The
+    capped search (known damping) returns at once, the mismatched one bisects."""
+    kw = dict(steps=6, b_max=20.0, tol=5.0, progress=False)
+    par = gait.damping_limits(("walk3",), executor=2, **kw)["walk3"]
+    known = gait.largest_damping("walk3", **kw)
+    unknown = gait.largest_damping("walk3", mismatch=True, **kw)
+    assert par["known"] == known and par["unknown"] == unknown
+    assert known[1]["capped"] and known[0] == 20.0 and len(known[1]["walks"]) == 1
+    b, info = unknown
+    assert not info["capped"] and info["bracket"][1] - info["bracket"][0] <= 5.0
+    assert info["walks"][0][0] == 20.0 and info["walks"][1][0] == 0.0   # the ends first
+    assert 0.0 < b < 20.0
+
+
+def test_damping_sweep_on_a_pool_equals_the_serial_sweep():
+    bs = [0.0, 2.0, 4.0]
+    a = gait.damping_sweep("walk3", bs, steps=3, executor="serial")
+    b = gait.damping_sweep("walk3", bs, steps=3, executor=2)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k])
+    assert a["walked"].all() and np.all(np.diff(a["cot"]) > 0)       # losses cost energy

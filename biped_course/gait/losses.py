@@ -167,11 +167,11 @@ def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw)
         walks.append((b, res.stop_reason))
         return res.outcome.ok and res.n_steps >= steps
 
+    if ok(b_max):                  # walks at the cap: by the one threshold, below it too
+        return b_max, dict(bracket=(b_max, b_max), walks=walks, capped=True)
     if not ok(0.0):
         raise WalkerError(f"{name} does not walk {steps} steps without damping: "
                           f"{walks[-1][1]}")
-    if ok(b_max):
-        return b_max, dict(bracket=(b_max, b_max), walks=walks, capped=True)
     lo, hi = 0.0, b_max
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
@@ -182,7 +182,20 @@ def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw)
     return lo, dict(bracket=(lo, hi), walks=walks, capped=False)
 
 
-def damping_sweep(name, bs, steps=20, mismatch=False, **kw):
+def _sweep_case(name, b, steps, mismatch, kw):
+    """One walk of :func:`damping_sweep`, reduced to its numbers (picklable)."""
+    res = damping_walk(name, b, steps, mismatch=mismatch, **kw)
+    try:
+        cot = cost_of_transport(res)
+    except WalkerError:
+        cot = float("nan")
+    last = res.step == res.step.max() if res.step.size else slice(None)
+    return {"b": b, "cot": cot, "peak_torque": peak_torque(res),
+            "max_y": float(np.abs(res.y[last]).max()) if res.y.size else float("nan"),
+            "steps": res.n_steps, "walked": bool(res.outcome.ok and res.n_steps >= steps)}
+
+
+def damping_sweep(name, bs, steps=20, mismatch=False, executor=None, **kw):
     """Walk a gait at several joint dampings: cost of transport, peak torque, tracking.
 
     Parameters
@@ -195,6 +208,9 @@ def damping_sweep(name, bs, steps=20, mismatch=False, **kw):
         The steps of each walk.
     mismatch : bool, optional
         The controller keeps the lossless model (see :func:`damping_walk`).
+    executor : None, "serial", int, Executor or dask Client, optional
+        Where the walks run (:func:`~biped_course.sim.sweep.resolve_executor`);
+        default: a process pool over the local cores.
     **kw
         Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
 
@@ -205,18 +221,58 @@ def damping_sweep(name, bs, steps=20, mismatch=False, **kw):
         ``peak_torque`` [N m], ``max_y`` (largest output error of the last step
         walked [rad]), ``steps`` (completed), ``walked`` (bool).
     """
-    out = {k: [] for k in ("b", "cot", "peak_torque", "max_y", "steps", "walked")}
-    for b in bs:
-        res = damping_walk(name, float(b), steps, mismatch=mismatch, **kw)
-        try:
-            cot = cost_of_transport(res)
-        except WalkerError:
-            cot = float("nan")
-        last = res.step == res.step.max() if res.step.size else slice(None)
-        out["b"].append(float(b))
-        out["cot"].append(cot)
-        out["peak_torque"].append(peak_torque(res))
-        out["max_y"].append(float(np.abs(res.y[last]).max()) if res.y.size else float("nan"))
-        out["steps"].append(res.n_steps)
-        out["walked"].append(bool(res.outcome.ok and res.n_steps >= steps))
-    return {k: np.asarray(v) for k, v in out.items()}
+    from ..sim.sweep import sweep
+    kw.setdefault("progress", False)              # no bars from worker processes
+    rows = sweep(_sweep_case, [(name, float(b), steps, mismatch, kw) for b in bs],
+                 executor=executor, progress=False, desc="damping")
+    keys = ("b", "cot", "peak_torque", "max_y", "steps", "walked")
+    return {k: np.asarray([r[k] for r in rows]) for k in keys}
+
+
+def _limit_case(name, steps, b_max, tol, mismatch, kw):
+    return largest_damping(name, steps, b_max, tol, mismatch=mismatch, **kw)
+
+
+def damping_limits(names, steps=100, b_max=10.0, tol=None, tol_mismatch=None,
+                   executor=None, **kw):
+    """:func:`largest_damping` of several gaits, the damping known or not, side by side.
+
+    Each gait is searched with a controller that knows the damping and with one that
+    keeps the lossless model; the searches run side by side on an executor.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Registered walker names.
+    steps, b_max, tol
+        As for :func:`largest_damping`.
+    tol_mismatch : float, optional
+        The final bracket of the searches with the lossless controller; ``tol`` by
+        default.
+    executor : None, "serial", int, Executor or dask Client, optional
+        Where the searches run (:func:`~biped_course.sim.sweep.resolve_executor`);
+        default: a process pool over the local cores.  Each search is serial (a
+        bisection), so up to ``2 * len(names)`` run at once; the results are those of
+        the serial run.
+    **kw
+        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+
+    Returns
+    -------
+    dict
+        name -> {"known": (b, info), "unknown": (b, info)}, each as
+        :func:`largest_damping` returns it.
+
+    Raises
+    ------
+    WalkerError
+        As :func:`largest_damping`.
+    """
+    from ..sim.sweep import sweep
+    kw.setdefault("progress", False)              # no bars from worker processes
+    tol_m = tol if tol_mismatch is None else tol_mismatch
+    cases = [(n, steps, b_max, t, mm, kw) for n in names
+             for mm, t in ((False, tol), (True, tol_m))]
+    out = sweep(_limit_case, cases, executor=executor, chunksize=1, progress=False,
+                desc="damping limits")
+    return {n: {"known": out[2 * i], "unknown": out[2 * i + 1]} for i, n in enumerate(names)}

@@ -8,6 +8,8 @@ and b from the hip (l = a + b), hip mass m_H, slope gamma.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import ModelError
@@ -47,14 +49,14 @@ def compass_gait(m=5.0, m_H=10.0, a=0.5, b=0.5, gamma=np.deg2rad(3.0), g=9.8):
     l = a + b
 
     def flow(t, x):
+        # D(q) qdd + C(q, qd) qd + G(q) = 0, the 2 x 2 system solved in closed form
         tn, ts, dn, ds = x
-        c, s = np.cos(ts - tn), np.sin(ts - tn)
-        M = np.array([[m * b * b, -m * l * b * c],
-                      [-m * l * b * c, (m_H + m) * l * l + m * a * a]])
-        N = np.array([[0.0, m * l * b * s * ds], [-m * l * b * s * dn, 0.0]])
-        G = np.array([m * b * g * np.sin(tn), -(m_H * l + m * a + m * l) * g * np.sin(ts)])
-        dd = np.linalg.solve(M, -N @ np.array([dn, ds]) - G)
-        return np.array([dn, ds, dd[0], dd[1]])
+        c, s = math.cos(ts - tn), math.sin(ts - tn)
+        M11, M12, M22 = m * b * b, -m * l * b * c, (m_H + m) * l * l + m * a * a
+        r1 = -m * l * b * s * ds * ds - m * b * g * math.sin(tn)
+        r2 = m * l * b * s * dn * dn + (m_H * l + m * a + m * l) * g * math.sin(ts)
+        det = M11 * M22 - M12 * M12
+        return np.array([dn, ds, (M22 * r1 - M12 * r2) / det, (M11 * r2 - M12 * r1) / det])
 
     def guard(t, x):
         # the swing foot meets the slope when theta_ns + theta_s = -2 gamma
