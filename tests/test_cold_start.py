@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 import biped_course
+import biped_course as bc
 from biped_course import gait
 from biped_course.model import codegen, loader
 from biped_course.sim import aot, kernel
@@ -170,3 +171,25 @@ def test_a_shipped_model_that_fails_its_check_is_not_used(tmp_path, monkeypatch)
     m["source_hash"] = "0" * 12
     (folder / "manifest.json").write_text(json.dumps(m))
     assert codegen.shipped_sources("dof5_shape_physical") is None        # other code
+
+
+@pytest.mark.parametrize("dof,losses", [(3, False), (5, False), (5, True)])
+def test_fast_model_equals_the_validated_model(dof, losses, rng):
+    """bc.FastModel (the compiled kernel's D, h, accel, energy, no argument checks) gives
+    the generated model's numbers, each call a new array."""
+    num = bc.numeric_model(dof, losses=losses)
+    if losses:
+        num = num.with_damping(np.linspace(0.5, 1.5, num.dof - 1))      # hips and knees
+    fast = bc.FastModel(num)
+    m = num.B.shape[1]
+    for _ in range(5):
+        q, dq = rng.uniform(-1, 1, dof) + np.pi * (np.arange(dof) < 1), rng.normal(size=dof)
+        u = rng.normal(size=m)
+        D1 = fast.D(q)
+        np.testing.assert_allclose(D1, num.D(q), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(fast.h(q, dq), num.h(q, dq), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(fast.accel(q, dq, u), num.accel(q, dq, u), rtol=1e-10,
+                                   atol=1e-10)
+        assert fast.energy(q, dq) == pytest.approx(num.energy(q, dq), rel=1e-12, abs=1e-12)
+        assert fast.D(q + 0.1) is not D1 and np.array_equal(fast.D(q), D1)
+    assert "D" in vars(fast)              # bound to the compiled kernel, not the numpy fallback

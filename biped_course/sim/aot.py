@@ -93,9 +93,9 @@ def signatures():
         "positions": M(v, M, v, M),
         "accel": t.float64[:](v, v, v, M, v, M, M, v, M, M),
         "energy": t.UniTuple(f, 2)(v, v, M, v, M, M, v),
-        "api_D": M(v, M),
-        "api_h": v(v, v, M),
-        "api_accel": t.float64[:](v, v, v, M, M),
+        "api_D": t.void(v, M, M),
+        "api_h": t.void(v, v, M, v),
+        "api_accel": t.void(v, v, v, M, M, v),
         "api_energy": f(v, v, M),
     }
 
@@ -133,9 +133,9 @@ def exercise(k):
     k.accel(x[:n], x[n:], np.zeros(m), A_, bb, mu, D0, gg, Dd, ctrl[0])
     k.energy(x[:n], x[n:], A_, bb, mu, D0, gg)
     P = np.ascontiguousarray(np.column_stack([A_, mu, D0, Dd, bb, gg]))
-    k.api_D(x[:n], P)
-    k.api_h(x[:n], x[n:], P)
-    k.api_accel(x[:n], x[n:], np.zeros(m), P, ctrl[0])
+    k.api_D(x[:n], P, np.empty((n, n)))
+    k.api_h(x[:n], x[n:], P, np.empty(n))
+    k.api_accel(x[:n], x[n:], np.zeros(m), P, ctrl[0], np.empty(n))
     k.api_energy(x[:n], x[n:], P)
 
 

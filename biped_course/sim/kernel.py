@@ -305,9 +305,23 @@ class FastModel:
         P = np.ascontiguousarray(np.column_stack([A, mu, D0, Dd, bb, gg]))
         B = self._B
         kD, kh, ka, ke = k.api_D, k.api_h, k.api_accel, k.api_energy
-        self.D = lambda q: kD(q, P)
-        self.h = lambda q, dq: kh(q, dq, P)
-        self.accel = lambda q, dq, u: ka(q, dq, u, P, B)
+        n, empty = A.shape[1], np.empty
+
+        def D(q):
+            out = empty((n, n))
+            kD(q, P, out)
+            return out
+
+        def h(q, dq):
+            out = empty(n)
+            kh(q, dq, P, out)
+            return out
+
+        def accel(q, dq, u):
+            out = empty(n)
+            ka(q, dq, u, P, B, out)
+            return out
+        self.D, self.h, self.accel = D, h, accel
         self.energy = lambda q, dq: ke(q, dq, P)
 
     def D(self, q):

@@ -143,24 +143,39 @@ def psi_of(q, A, bb):
 
 
 @jit
+def cos_sin(psi):
+    """cos and sin of every link orientation: cos(psi_a - psi_c) and sin(psi_a - psi_c)
+    then follow by the addition theorems, 2k transcendental calls instead of k^2."""
+    k = psi.shape[0]
+    cs = np.empty(k)
+    sn = np.empty(k)
+    for a in range(k):
+        cs[a] = math.cos(psi[a])
+        sn[a] = math.sin(psi[a])
+    return cs, sn
+
+
+@jit
 def D(q, A, bb, mu, D0):
     """Mass matrix D = A' M(psi) A + D0 (2.30)."""
     n = q.shape[0]
     k = A.shape[0]
-    psi = psi_of(q, A, bb)
+    cs, sn = cos_sin(psi_of(q, A, bb))
     MA = np.zeros((k, n))
     for a in range(k):
         for c in range(k):
-            mac = mu[a, c] * math.cos(psi[a] - psi[c]) if a != c else mu[a, a]
+            mac = mu[a, c] * (cs[a] * cs[c] + sn[a] * sn[c]) if a != c else mu[a, a]
             for j in range(n):
                 MA[a, j] += mac * A[c, j]
     out = D0.copy()
     for i in range(n):
-        for j in range(n):
+        for j in range(i, n):                          # D is symmetric
             v = 0.0
             for a in range(k):
                 v += A[a, i] * MA[a, j]
             out[i, j] += v
+            if j != i:
+                out[j, i] += v
     return out
 
 
@@ -169,17 +184,17 @@ def h(q, dq, A, bb, mu, gg, Dd):
     """h = C dq + G (+ Dd dq) = A' f (+ Dd dq), see the module docstring."""
     n = q.shape[0]
     k = A.shape[0]
-    psi = psi_of(q, A, bb)
+    cs, sn = cos_sin(psi_of(q, A, bb))
     w = np.zeros(k)
     for a in range(k):
         for j in range(n):
             w[a] += A[a, j] * dq[j]
     f = np.empty(k)
     for a in range(k):
-        v = -gg[a] * math.sin(psi[a])
+        v = -gg[a] * sn[a]
         for c in range(k):
             if c != a:
-                v += mu[a, c] * math.sin(psi[a] - psi[c]) * w[c] * w[c]
+                v += mu[a, c] * (sn[a] * cs[c] - cs[a] * sn[c]) * w[c] * w[c]
         f[a] = v
     out = np.zeros(n)
     for i in range(n):
@@ -216,24 +231,26 @@ def energy(q, dq, A, bb, mu, D0, gg):
 
 
 # -- the Python API's fast path: one packed array per model, P = [A, mu, D0, Dd, b, g gamma]
-# (n x 4n + 2), so a call from Python unboxes two or three arrays instead of seven --------
+# (n x 4n + 2), so a call from Python unboxes two or three arrays instead of seven; the
+# result goes into an array the caller passes (returning a new array costs a compiled
+# extension about a microsecond more than the computation) -------------------------------
 @jit
-def api_D(q, P):
+def api_D(q, P, out):
     n = q.shape[0]
-    return D(q, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n])
-
-
-@jit
-def api_h(q, dq, P):
-    n = q.shape[0]
-    return h(q, dq, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 4 * n + 1], P[:, 3 * n:4 * n])
+    out[:, :] = D(q, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n])
 
 
 @jit
-def api_accel(q, dq, u, P, B):
+def api_h(q, dq, P, out):
     n = q.shape[0]
-    return accel(q, dq, u, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n],
-                 P[:, 4 * n + 1], P[:, 3 * n:4 * n], B)
+    out[:] = h(q, dq, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 4 * n + 1], P[:, 3 * n:4 * n])
+
+
+@jit
+def api_accel(q, dq, u, P, B, out):
+    n = q.shape[0]
+    out[:] = accel(q, dq, u, P[:, :n], P[:, 4 * n], P[:, n:2 * n], P[:, 2 * n:3 * n],
+                   P[:, 4 * n + 1], P[:, 3 * n:4 * n], B)
 
 
 @jit
