@@ -68,8 +68,9 @@ def bench_derive_cached_dof5():
 
     A fresh process getting the compiled dof-5 model from the disk cache (imports
     aside), against deriving and generating it with an empty cache (a temporary
-    ``BIPED_COURSE_CACHE``).  The cache is filled first; the cached figure is the
-    best of three processes [s].
+    ``BIPED_COURSE_CACHE``, and ``BIPED_COURSE_NO_SHIPPED`` so that the shipped model is
+    not copied instead).  The cache is filled first; the cached figure is the best of
+    three processes [s].
 
     Returns
     -------
@@ -89,7 +90,7 @@ def bench_derive_cached_dof5():
         return float(out.stdout)
     cached = min(fresh(dict(os.environ)) for _ in range(3))
     with tempfile.TemporaryDirectory() as d:
-        base = fresh({**os.environ, "BIPED_COURSE_CACHE": d})
+        base = fresh({**os.environ, "BIPED_COURSE_CACHE": d, "BIPED_COURSE_NO_SHIPPED": "1"})
     return _entry("derive_cached_dof5", cached, "derive + codegen (empty cache)", base)
 
 

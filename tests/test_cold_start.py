@@ -167,6 +167,9 @@ def test_a_shipped_model_that_fails_its_check_is_not_used(tmp_path, monkeypatch)
     f = folder / key / "dynamics.py"
     f.write_text(f.read_text().replace("J3", "50*J3"))
     assert codegen.shipped_sources(key) is None                          # SHA-256 fails
+    monkeypatch.setenv("BIPED_COURSE_NO_SHIPPED", "1")
+    assert codegen.shipped_sources("dof5_shape_physical") is None        # switched off
+    monkeypatch.delenv("BIPED_COURSE_NO_SHIPPED")
     m = json.loads((folder / "manifest.json").read_text())
     m["source_hash"] = "0" * 12
     (folder / "manifest.json").write_text(json.dumps(m))
