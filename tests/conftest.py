@@ -37,32 +37,43 @@ COLD_WALK = ("import json, biped_course as bc\n"
 
 
 @pytest.fixture(scope="session")
-def jit_cache(tmp_path_factory):
+def jit_cache():
     """A cold start without the install's ahead-of-time kernel, in a cache of its own.
 
     The first walk (empty cache, default kernel mode, ``BIPED_COURSE_NO_AOT=1``) runs
     the numpy closed loop while numba compiles the kernel in a background process; the
     fixture waits for that compile.  One just-in-time compile serves every test of that
-    path (tests/test_cold_start.py, the numba cache's tests in tests/test_reliability.py).
+    path (tests/test_cold_start.py, the numba cache's tests in tests/test_reliability.py),
+    in every pytest-xdist worker: the cache sits beside the session's model cache, and
+    a lock makes the other workers wait for the first and read its result.
 
     Returns
     -------
     dict
         ``root`` (the cache), ``env`` (to run in it), ``code`` (the walk, a Python
-        script printing JSON), ``first`` (its first run: compiled, x, T) and ``ready`` (whether the background compile finished in 3 min).
+        script printing JSON), ``first`` (its first run: compiled, x, T) and ``ready``
+        (whether the background compile finished in 3 min).
     """
-    root = tmp_path_factory.mktemp("jit_cache")
+    import fcntl
+    from pathlib import Path
+    session = Path(os.environ["BIPED_COURSE_CACHE"])
+    root = session.parent / f"{session.name}_jit"
     env = {**os.environ, "BIPED_COURSE_CACHE": str(root), "BIPED_COURSE_KERNEL": "auto",
            "BIPED_COURSE_NO_AOT": "1"}
     env.pop("BIPED_COURSE_NO_NUMBA", None)
-    out = subprocess.run([sys.executable, "-c", COLD_WALK], env=env, capture_output=True,
-                         text=True, timeout=120)
-    assert out.returncode == 0, out.stderr
-    ready = False
-    for _ in range(360):                               # the background compile
-        ready = bool(list((root / "kernels").glob("*.ready")))
-        if ready:
-            break
-        time.sleep(0.5)
-    return {"root": root, "env": env, "code": COLD_WALK, "first": json.loads(out.stdout),
-            "ready": ready}
+    root.mkdir(exist_ok=True)
+    with open(session.parent / f"{session.name}_jit.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        done = root / "first_walk.json"
+        if not done.exists():
+            out = subprocess.run([sys.executable, "-c", COLD_WALK], env=env,
+                                 capture_output=True, text=True, timeout=120)
+            assert out.returncode == 0, out.stderr
+            for _ in range(360):                       # the background compile
+                if list((root / "kernels").glob("*.ready")):
+                    break
+                time.sleep(0.5)
+            done.write_text(out.stdout)
+        first = json.loads(done.read_text())
+    ready = bool(list((root / "kernels").glob("*.ready")))
+    return {"root": root, "env": env, "code": COLD_WALK, "first": first, "ready": ready}
