@@ -1,11 +1,17 @@
 """The compiled model of a dof, straight from the disk cache.
 
 ``numeric_model(5)`` loads the generated modules of a model without importing sympy
-when they are cached; only on a cache miss does it derive the model (once).  This is
+when they are cached.  On a cache miss it copies them from the package when it ships
+them (the registered walkers' models, :data:`SHIPPED_MODELS`), else derives the model
+(once).  This is
 the one module of the model layer that knows both sides: :mod:`.symbolic` (sympy) and
 :mod:`.numeric` (numpy only).
 """
 from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
 
 from . import codegen
 from .checks import check_convention, check_dof
@@ -92,9 +98,6 @@ def write_shipped(folder=None):
     list of pathlib.Path
         The files written.
     """
-    import hashlib
-    import json
-    from pathlib import Path
     folder = Path(codegen.SHIPPED if folder is None else folder)
     models, files = {}, []
     for dof, coords, convention, losses in SHIPPED_MODELS:

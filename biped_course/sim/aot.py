@@ -3,13 +3,12 @@
 numba compiles :mod:`.kernel_template` in tens of seconds on a small machine.  Left to the
 first walk, that compile is what a student waits for (or what the numpy fallback walks
 around, slowly).  So ``pip install`` compiles it once, on the machine that will run it:
-``setup.py``'s ``build_ext`` calls :func:`build`, which
-
-hands the exported functions of a private copy of the template, with the full signatures
-of :func:`signatures` (the argument types the walker passes), to ``numba.pycc``, which
-writes an ordinary extension module, ``biped_course/sim/_kernel_aot_<hash>.so``, compiled
-for the host CPU.  The tests check those signatures against the ones numba's JIT infers
-from the calls of :func:`exercise`.
+``setup.py``'s ``build_ext`` calls :func:`build`.  That hands the exported functions of a
+private copy of the template, with the full signatures of :func:`signatures` (the
+argument types the walker passes), to ``numba.pycc``, which writes an ordinary extension
+module, ``biped_course/sim/_kernel_aot_<hash>.so``, compiled for the host CPU.  The tests
+check those signatures against the ones numba's JIT infers from the calls of
+:func:`exercise`.
 
 The ``<hash>`` is that of the template's text (:func:`module_name`), so an extension built
 from another version of the template is never loaded: :mod:`.kernel` then falls back to

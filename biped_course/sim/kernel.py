@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import importlib
 import os
-import types
 import subprocess
 import sys
 import time
+import types
 from pathlib import Path
 
 import numpy as np
