@@ -9,10 +9,6 @@ the one module of the model layer that knows both sides: :mod:`.symbolic` (sympy
 """
 from __future__ import annotations
 
-import hashlib
-import json
-from pathlib import Path
-
 from . import codegen
 from .checks import check_convention, check_dof
 from .numeric import PARTS, NumericModel
@@ -98,21 +94,10 @@ def write_shipped(folder=None):
     list of pathlib.Path
         The files written.
     """
-    folder = Path(codegen.SHIPPED if folder is None else folder)
-    models, files = {}, []
-    for dof, coords, convention, losses in SHIPPED_MODELS:
-        key = codegen.model_key(dof, coords, convention, losses)
-        srcs = derived_sources(dof, coords, convention, losses)
-        models[key] = {}
-        for part in PARTS:
-            f = folder / key / f"{part}.py"
-            codegen.write_atomic(f, srcs[part])
-            models[key][part] = hashlib.sha256(srcs[part].encode()).hexdigest()
-            files.append(f)
-    manifest = folder / "manifest.json"
-    codegen.write_atomic(manifest, json.dumps({"source_hash": codegen.source_hash(),
-                                               "models": models}, indent=1) + "\n")
-    return [*files, manifest]
+    models = {codegen.model_key(dof, coords, convention, losses):
+              derived_sources(dof, coords, convention, losses)
+              for dof, coords, convention, losses in SHIPPED_MODELS}
+    return codegen.write_shipped_sources(models, folder)
 
 
 def numeric_model(dof, params=None, coords="shape", convention="physical", losses=False):
