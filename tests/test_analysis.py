@@ -223,3 +223,51 @@ def test_forces_of_a_damped_plant_use_the_plant():
     F = forces.ground_reaction(plant, q, dq, plant.accel(q, dq, u))
     assert f["F"][k] == pytest.approx(F, abs=1e-6)
     assert np.abs(F - forces.ground_reaction(model, q, dq, model.accel(q, dq, u))).max() > 1e-3
+
+
+@pytest.mark.parametrize("name", GAITS)
+def test_ground_reaction_is_newtons_law_on_the_centre_of_mass(name, walks):
+    """F = m_total c'' + [0, m_total g], with c'' the second difference of the centre of
+    mass along the walk's own samples (1 ms; samples next to an impact left out): an
+    independent check of the forces the walk reports, and of the friction ratio,
+    recomputed as |F_x / F_y| from those forces.  F_x takes both signs in these walks,
+    so a lost absolute value cannot hide."""
+    w, r, f = walks[name]
+    m = w.model
+    Mt, W = m.total_mass, m.total_mass * m.params["g"]
+    dt = r.t[1] - r.t[0]
+    c = np.array([m.cog(q) for q in r.q])
+    k = 1 + np.flatnonzero((r.step[:-2] == r.step[1:-1]) & (r.step[1:-1] == r.step[2:]))
+    newton = Mt * (c[k + 1] - 2 * c[k] + c[k - 1]) / dt ** 2 + np.array([0.0, W])
+    assert np.abs(newton - f["F"][k]).max() < 1e-4 * W
+    Fx, Fy = f["F"][:, 0], f["F"][:, 1]
+    assert Fx.min() < -0.01 * W and Fx.max() > 0.01 * W and Fy.min() > 0
+    np.testing.assert_allclose(f["friction_ratio"], np.abs(Fx) / Fy, rtol=1e-12)
+    assert f["friction_ratio_max"] == pytest.approx(np.max(np.abs(Fx) / Fy), rel=1e-12)
+    imp = np.array([s.F for s in r.steps])
+    assert f["mu_needed"] == pytest.approx(
+        max(np.max(np.abs(Fx) / Fy), np.max(np.abs(imp[:, 0]) / imp[:, 1])), rel=1e-12)
+
+
+def test_spike_ratio_recomputed_off_the_limit_cycle():
+    """The torque spike after each impact, recomputed from the demanded torques: for
+    every completed step but the first, max |M| within 20 ms of the step's start over
+    max |M| in the rest of the step.  The walk starts off its constraint surface (the
+    second coordinate 0.1 rad off the HZD gait's start), where the first step's start
+    spikes as the outputs are driven back to zero; that step must not be counted."""
+    w = gait.build("rabbit5_hzd")
+    q0 = np.array(w.gait["q0"], float)
+    q0[1] += 0.1
+    r = w.walk(4, q0, w.gait["dq0"], progress=False)
+    f = analysis.walk_forces(r)
+    done = [s for s in r.steps if s.status == "impact"]
+    assert len(done) == 4
+    ref = []
+    for s in done:
+        sel = np.flatnonzero(r.step == s.index)
+        U = np.abs(r.M[sel]).max(axis=1)
+        early = r.t[sel] - s.t0 <= 0.02
+        ref.append(U[early].max() / U[~early].max())
+    assert ref[0] > 1.5 > max(ref[1:])          # off the cycle the first step spikes
+    assert len(f["spike_ratio"]) == len(done) - 1
+    np.testing.assert_allclose(f["spike_ratio"], ref[1:], rtol=1e-12)

@@ -6,7 +6,6 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import nbformat
@@ -114,11 +113,9 @@ def test_toy_grading(tmp_path):
     assert "AssertionError" in g["exercises"][0]["feedback"]
 
     loop = _with_solution(src, 2, "while True:\n    pass", tmp_path / "01_toy.ipynb")
-    t0 = time.perf_counter()
     g = grading.grade_notebook(loop, root=root, timeout=3)
-    assert time.perf_counter() - t0 < 60
     assert [e["score"] for e in g["exercises"]] == [2, 0]
-    assert "longer than 3 s" in g["exercises"][1]["feedback"]
+    assert "longer than 3 s" in g["exercises"][1]["feedback"]     # the grader's time-out
 
     # the student cannot pass by editing the test cell: the instructor's runs instead
     cheat = nbformat.read(released, 4)

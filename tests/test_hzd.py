@@ -7,6 +7,7 @@ import pytest
 
 from biped_course import cli, gait
 from biped_course.control import hzd
+from biped_course.errors import DesignError
 from biped_course.model.forces import ground_reaction, ground_reaction_momentum
 from biped_course.sim.analysis import walk_forces
 from biped_course.sim.poincare import fixed_point
@@ -127,7 +128,7 @@ def test_optimizer_meets_its_constraints(optimized):
     assert r["normal_force_min"] > 0 and r["liftoff"] > 0
     assert r["clearance_min"] >= lim["clearance"] - 1e-6
     assert r["peak_torque"] <= lim["u_limit"]
-    assert r["wall_s"] < 120
+    assert r["iterations"] < 60                 # converged before the iteration cap
     w = gait.build(r["gait"])
     assert max(hzd.invariance_error(w.model, w.outputs)) < 1e-12
     res = w.walk(100, w.gait["q0"], w.gait["dq0"], progress=False, keep_every=50)
@@ -175,3 +176,79 @@ def test_stored_optimized_gait_is_what_the_optimizer_gives():
     np.testing.assert_allclose(r["gait"]["outputs"]["alpha"], outputs_data("rabbit5_v075")["alpha"],
                                atol=1e-6, err_msg="re-optimized Bezier coefficients")
     assert r["cost"] == pytest.approx(stored["cost"], rel=1e-5)
+
+
+def test_zero_dynamics_refuses_rates_thrown_off_the_surface():
+    """Constraints whose start pose is the post-impact pose (y+ = 0) but whose second
+    Bezier column is off: the impact lands on the surface with the wrong rates.  The
+    rates are recomputed here from the Bezier derivative at s = 0,
+    dy+ = H0 dq+ - M (alpha_1 - alpha_0) / (theta_end - theta_start) c dq+,
+    and zero_dynamics must refuse the family by the size of dy+."""
+    w = gait.build("walk3_hzd")
+    alpha = w.outputs.alpha.copy()
+    alpha[:, 1] += 0.05
+    bad = w.outputs.copy(alpha=alpha)
+    imp = hzd.surface_impact(w.model, bad)
+    M = alpha.shape[1] - 1
+    rate = bad.c @ imp["dq_plus"]
+    slope = M * (alpha[:, 1] - alpha[:, 0]) / (bad.theta_end - bad.theta_start)
+    dy_plus = bad.H0 @ imp["dq_plus"] - slope * rate
+    assert np.abs(bad.H0 @ imp["q_plus"] - alpha[:, 0]).max() < 1e-12     # y+ = 0
+    assert np.abs(dy_plus).max() > 0.1
+    assert hzd.invariance_error(w.model, bad) == pytest.approx(
+        (0.0, np.abs(dy_plus).max()), abs=1e-9)
+    with pytest.raises(DesignError, match=f"{np.abs(dy_plus).max():.3g}"):
+        hzd.zero_dynamics(w.model, bad)
+    hzd.zero_dynamics(w.model, bad, check=False)          # the check, not the maths, refuses
+    hzd.zero_dynamics(w.model, w.outputs)                 # and the invariant family passes
+
+
+def test_optimizer_friction_constraint_is_the_symmetric_cone():
+    """The optimizer's friction constraint, recomputed from the ground reaction by the
+    momentum balance (not the multiplier the optimizer uses): min(mu F_y - |F_x|) / W.
+    The cone is symmetric, so mirroring F_x (the same gait's forces with the tangential
+    component reversed) must leave the constraint unchanged.  Every stored gait binds
+    with F_x > 0, so without the mirror a lost |.| would go unseen."""
+    from unittest import mock
+    from biped_course.gait import optimizer
+    w = gait.build("rabbit5_v075")
+    m = w.model
+    W = m.total_mass * m.params["g"]
+    r = optimizer.evaluate_gait(m, w.outputs)
+    tq = hzd.hzd_torques(m, w.outputs, r["zd"])
+    F = ground_reaction_momentum(m, tq["q"], tq["dq"], tq["ddq"])
+    mu = optimizer.DEFAULTS["mu"]
+    assert r["g"][3] == pytest.approx((mu * F[:, 1] - np.abs(F[:, 0])).min() / W, abs=1e-9)
+    assert r["friction_ratio_max"] == pytest.approx(np.max(np.abs(F[:, 0]) / F[:, 1]),
+                                                    abs=1e-9)
+    assert r["normal_force_min"] == pytest.approx(F[:, 1].min(), abs=1e-6 * W)
+    mirrored = mock.patch.object(optimizer, "ground_reaction",
+                                 lambda *a: ground_reaction(*a) * np.array([-1.0, 1.0]))
+    with mirrored:
+        rm = optimizer.evaluate_gait(m, w.outputs)
+    assert rm["g"][3] == pytest.approx(r["g"][3], abs=1e-12)
+    assert rm["friction_ratio_max"] == pytest.approx(r["friction_ratio_max"], abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["rabbit5_v050", "rabbit5_v100"])
+def test_optimizer_report_matches_the_walks_feasibility(name):
+    """What the optimizer computes along the zero dynamics (65 nodes of s) is what the
+    walker's compiled RK4 walk at 1 ms, with its momentum-balance forces and recorded
+    impulses, reports for the same gait: the impact's friction and lift-off to 1e-6,
+    the sampled extremes to within the sampling (1 % of their size)."""
+    from biped_course.gait import optimizer
+    from biped_course.sim.analysis import feasibility
+    w = gait.build(name)
+    r = optimizer.evaluate_gait(w.model, w.outputs)
+    rep = feasibility(w.walk(3, w.gait["q0"], w.gait["dq0"], progress=False), mu=0.6,
+                      u_max=optimizer.DEFAULTS["u_limit"])
+    f = rep.forces
+    assert f["impact_friction_max"] == pytest.approx(r["impact_friction"], abs=1e-6)
+    assert f["liftoff_min"] == pytest.approx(r["liftoff"], abs=1e-6)
+    assert f["normal_force_min"] == pytest.approx(r["normal_force_min"], rel=0.01)
+    assert f["friction_ratio_max"] == pytest.approx(r["friction_ratio_max"], rel=0.01)
+    assert f["peak_torque"] == pytest.approx(r["peak_torque"], rel=0.01)
+    # the optimizer's g >= 0 is the report's margins >= 0, condition by condition
+    assert (r["g"][3] >= -1e-6) == (rep.margins["friction"] >= -1e-3)
+    assert rep.margins["torque"] == pytest.approx(
+        r["g"][-1] * optimizer.DEFAULTS["u_limit"], rel=0.01)

@@ -214,3 +214,12 @@ def test_damping_sweep_on_a_pool_equals_the_serial_sweep():
     for k in a:
         np.testing.assert_array_equal(a[k], b[k])
     assert a["walked"].all() and np.all(np.diff(a["cot"]) > 0)       # losses cost energy
+
+
+def test_peak_torque_is_the_largest_magnitude():
+    """thesis3's largest torque is negative (its hip pulls back, about -5 N m against
+    +0.3 N m at most): the peak is max |u| recomputed from the samples, not max u."""
+    res = gait.walk("thesis3", 2)
+    assert -res.u.min() > 2 * abs(res.u.max())
+    assert gait.peak_torque(res) == pytest.approx(np.abs(res.u).max(), rel=1e-15)
+    assert gait.peak_torque(res) == pytest.approx(-res.u.min(), rel=1e-15)

@@ -32,6 +32,34 @@ def run(*args, env=None, **kw):
                           text=True, env={**os.environ, **(env or {})}, **kw)
 
 
+#: the command line with a probe on the walker: every swing phase that ends prints
+#: "phase done" on stderr, and with BIPED_COURSE_PROBE_WORK=refuse a walk or a
+#: derivation exits at once with status 99 (work that should not have started)
+PROBED_CLI = """import os, sys
+from biped_course.model import symbolic
+from biped_course.sim import walker
+real = walker.Walker.phase
+def phase(self, *a, **kw):
+    out = real(self, *a, **kw)
+    print("phase done", file=sys.stderr, flush=True)
+    return out
+def refused(*a, **kw):
+    os._exit(99)
+walker.Walker.phase = phase
+if os.environ.get("BIPED_COURSE_PROBE_WORK") == "refuse":
+    walker.Walker.walk = refused
+    symbolic.derive = refused
+from biped_course.cli import main
+sys.exit(main())
+"""
+
+
+def probed(*args, **kw):
+    """The command line under :data:`PROBED_CLI` (a ``Popen`` with text pipes)."""
+    return subprocess.Popen([sys.executable, "-c", PROBED_CLI, *args], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, **kw)
+
+
 # ---------------------------------------------------------------------------
 # the disk cache verifies itself
 # ---------------------------------------------------------------------------
@@ -195,13 +223,14 @@ def test_dof_has_a_stated_maximum():
 
 
 @pytest.mark.parametrize("kw", [dict(steps=10 ** 9), dict(Ts=1e-9), dict(tstep=1e9)])
-def test_walks_that_would_exhaust_memory_are_refused_up_front(w3, kw):
+def test_walks_that_would_exhaust_memory_are_refused_up_front(w3, kw, monkeypatch):
     args = dict(steps=10)
     args.update(kw)
-    t = time.perf_counter()
+    def attempted(*a, **k):
+        raise AssertionError("the walk was attempted")
+    monkeypatch.setattr(w3, "phase", attempted)             # refused, not attempted
     with pytest.raises(errors.SimulationError, match="over the budget of 2 GB"):
         w3.walk(q0=w3.gait["q0"], dq0=w3.gait["dq0"], **args)
-    assert time.perf_counter() - t < 1.0          # refused, not attempted
 
 
 def test_keep_every_thins_samples_but_keeps_steps_exact(w3):
@@ -223,29 +252,42 @@ def test_keep_every_thins_samples_but_keeps_steps_exact(w3):
     (["generate", "--out", "/etc/hostname/sub"], "/etc/hostname"),
 ])
 def test_os_errors_are_one_line_naming_the_path(args, where):
-    t = time.perf_counter()
-    out = run(*args)
-    assert out.returncode == 1, out.stderr
-    lines = out.stderr.strip().splitlines()
-    assert len(lines) == 1 and where in lines[0], out.stderr
-    assert out.stdout == ""
-    assert time.perf_counter() - t < 15          # checked before walking or deriving
+    """Checked before walking or deriving: the probe ends any walk or derivation with
+    status 99, so status 1 means the path was refused first."""
+    p = probed(*args, env={**os.environ, "BIPED_COURSE_PROBE_WORK": "refuse"})
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == 1, stderr
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1 and where in lines[0], stderr
+    assert stdout == ""
 
 
 # ---------------------------------------------------------------------------
 # an interrupt keeps the walk
 # ---------------------------------------------------------------------------
 def test_ctrl_c_returns_the_steps_walked_so_far(w3):
-    p = subprocess.Popen([sys.executable, "-m", "biped_course", "walk", "--steps", "2000",
-                          "--json"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    time.sleep(6)
+    """SIGINT once three swing phases have ended (the probe's word, not a clock): at
+    least the first two steps are recorded (the signal may land in the probe's own
+    print, before the third is)."""
+    p = probed("walk", "--steps", "2000", "--json",
+               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    seen = []
+    for line in p.stderr:
+        seen.append(line)
+        if sum(ln.startswith("phase done") for ln in seen) >= 3:
+            break
     p.send_signal(signal.SIGINT)
-    out, err = p.communicate(timeout=60)
+    out, rest = p.communicate(timeout=120)
+    err = "".join(seen) + rest
     assert p.returncode == 130, err
     res = strict_json(out)
-    assert res["stop_reason"].startswith("interrupted") and 0 < res["steps"] < 2000
-    assert res["speed"] == pytest.approx(0.566, abs=0.02)
+    assert res["stop_reason"].startswith("interrupted") and 2 <= res["steps"] < 2000
+    # the steps kept are the steps walked: the same walk in this process, as far
+    # again, has the same speed and final time
+    assert res["gait"] == "walk3"
+    same = w3.walk(res["steps"], w3.gait["q0"], w3.gait["dq0"])
+    assert res["speed"] == pytest.approx(same.speed, rel=1e-12)
+    assert res["t_final"] == pytest.approx(same.t_final, rel=1e-12)
 
 
 def test_an_interrupt_inside_a_step_keeps_the_steps_before(w3, monkeypatch):

@@ -446,8 +446,53 @@ def test_cli_bench_json_contract():
     assert {"name", "seconds", "baseline", "baseline_seconds", "ratio"} <= set(b)
     assert b["name"] == "rhs_dof5" and b["ratio"] == pytest.approx(b["seconds"] / b["baseline_seconds"])
     assert b["seconds"] > 0 and b["baseline_seconds"] > 0, b
-    # the baseline the README documents for this benchmark
+    # the baseline docs/speed.md documents for this benchmark
     assert b["baseline"] == "plain lambdify", b
     assert len(json.loads(out.stdout)["benchmarks"]) == 1, "--only selected more than one"
-    # the compiled, cse'd right-hand side beats plain lambdify (README: ratio 0.043)
+    # the compiled, cse'd right-hand side beats plain lambdify (docs/speed.md: ratio 0.041)
     assert b["ratio"] < 1, f"rhs_dof5 slower than its baseline: ratio {b['ratio']}"
+
+
+@pytest.mark.parametrize("x_dead", [0.3, 0.7])
+def test_dead_zone_of_the_hybrid_system_under_solve_ivp(x_dead):
+    """walk3's swing foot lands 0.591 m ahead of the stance foot.  With a dead zone of
+    0.3 m that landing is an impact; with one of 0.7 m it is not (the foot goes on into
+    the ground and the walker falls).  The generic solve_ivp phase of
+    Walker.hybrid_system() applies the dead zone itself (the compiled RK4 kernel has
+    its own), so the two integrators must agree on the verdict, and an accepted
+    impact lies ahead of the dead zone."""
+    base = gait.build("walk3")
+    w = base.with_(x_dead=x_dead)
+    x0 = np.r_[base.gait["q0"], base.gait["dq0"]]
+    n = w.model.dof
+    hs = w.hybrid_system()
+    kernel = hs.phase(x0)                                       # compiled RK4
+    ivp = hs.phase(x0, method="RK45", rtol=1e-9, atol=1e-9)     # HybridSystem's own
+    assert kernel.status == ivp.status == ("impact" if x_dead < 0.591 else "fall")
+    for ph in (kernel, ivp):
+        foot = w.model.swing_foot(ph.x_event[:n])
+        if ph.status == "impact":
+            assert foot[0] > x_dead and abs(foot[1]) < 1e-9
+        else:
+            assert foot[0] > 0.591 and foot[1] < 0           # past the landing, below
+    if ivp.status == "impact":
+        assert ivp.t_event == pytest.approx(kernel.t_event, abs=1e-6)
+
+
+@pytest.mark.parametrize("name", ["walk3", "rabbit5"])
+def test_recorded_outputs_obey_ydd_equal_v(name):
+    """Input-output linearization along a real walk: the second difference of the
+    recorded outputs y (1 ms samples, within a step) equals the LQR's v = -K z, with
+    z = [y1, dy1, y2, dy2, ...] the recorded outputs and rates (2.119).  The torques
+    the kernel computed and applied are what made this hold."""
+    w = gait.build(name)
+    r = w.walk(3, w.gait["q0"], w.gait["dq0"], progress=False)
+    assert np.array_equal(r.u, r.M)                          # no saturation here
+    z = np.empty((len(r.t), 2 * r.y.shape[1]))
+    z[:, 0::2], z[:, 1::2] = r.y, r.dy
+    v = -z @ np.asarray(w.K).T
+    k = 1 + np.flatnonzero((r.step[:-2] == r.step[1:-1]) & (r.step[1:-1] == r.step[2:]))
+    dt = r.t[1] - r.t[0]
+    ydd = (r.y[k + 1] - 2 * r.y[k] + r.y[k - 1]) / dt ** 2
+    assert np.abs(ydd - v[k]).max() < 1e-4 * np.abs(v[k]).max()
+    assert np.abs(v[k]).max() > 10                           # the outputs do move
