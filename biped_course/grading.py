@@ -23,7 +23,7 @@ instructor's test cells (hidden tests included) back in place of the student's, 
 notebook in a fresh kernel with a time limit on every cell, and gives each exercise its
 points when its test cell ran without an error, else zero with the reason.  The same
 sources serve an nbgrader course (``nbgrader generate_assignment``, ``autograde``,
-``generate_feedback``, the formgrader): see the README's instructor section.
+``generate_feedback``, the formgrader): see docs/instructors.md.
 """
 from __future__ import annotations
 

@@ -12,7 +12,7 @@ reference numbers measured once with the DOP853 path:
     walk3    T = 1.04364304 s, speed 0.56632154 m/s, spectral radius 0.70703811
     rabbit5  T = 0.50081460 s, speed 0.79070307 m/s, spectral radius 0.75837433
 
-(the README rounds them to 1.0436 s, 0.566 m/s, 0.707 and 0.5008 s, 0.791 m/s, 0.758).
+(docs/gaits.md rounds them to 1.0436 s, 0.566 m/s, 0.707 and 0.5008 s, 0.791 m/s, 0.758).
 RK4 at 1 ms and DOP853 agree on these to about 1e-8, so the tolerances below (1e-6 s,
 1e-6 m/s, 1e-5) leave a wide margin for round-off and still catch an integrator, guard,
 dead-zone, impact or Jacobian bug.

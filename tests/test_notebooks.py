@@ -51,7 +51,7 @@ def _relative_links(text):
 
 
 ROOT = NB.parent
-DOCUMENTS = [ROOT / "README.md", ROOT / "docs" / "errata.md"] + NOTEBOOKS
+DOCUMENTS = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md")) + NOTEBOOKS
 
 
 @pytest.mark.parametrize("path", DOCUMENTS, ids=lambda p: p.name)

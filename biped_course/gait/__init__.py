@@ -9,7 +9,7 @@
 ``build(name)`` gives a ready :class:`~biped_course.sim.walker.Walker`, ``walk(name,
 steps)`` walks it, ``find_gait(name)`` reproduces the search behind a gait, and
 ``optimize(name, speed=...)`` optimizes an HZD gait (:mod:`.optimizer`), and
-``register(WalkerSpec(...))`` adds a walker (see the README, "Add a walker").
+``register(WalkerSpec(...))`` adds a walker (see docs/gaits.md, "Add a walker").
 :mod:`.losses` walks a gait with joint damping: ``cost_of_transport``,
 ``peak_torque``, ``damping_walk``, ``damping_sweep``, ``largest_damping``,
 ``damping_limits``.
