@@ -70,6 +70,23 @@ def test_every_module_is_in_a_layer():
         layer(mod)              # a KeyError names a module outside every layer
 
 
+#: the modules still over the size limit, with their size when the limit came in; the
+#: rooms issue splits them, and none may grow meanwhile
+OVERSIZE = {"course/exercises.py": 2635, "sim/walker.py": 909}
+MODULE_LINES_MAX = 800
+
+
+def test_no_module_is_over_800_lines():
+    """One idea a module: none over 800 lines (generated code aside), and the few that
+    still are only shrink."""
+    sizes = {p.relative_to(PKG).as_posix(): len(p.read_text().splitlines())
+             for p in PKG.rglob("*.py") if "generated" not in p.parts}
+    over = {m: n for m, n in sizes.items() if n > MODULE_LINES_MAX}
+    assert set(over) <= set(OVERSIZE), f"modules over {MODULE_LINES_MAX} lines: {over}"
+    for m, n in over.items():
+        assert n <= OVERSIZE[m], f"{m} grew to {n} lines (it was {OVERSIZE[m]})"
+
+
 def test_no_module_imports_a_layer_above_it():
     up = [(m, d) for m, deps in import_graph().items() for d in deps if layer(d) > layer(m)]
     assert up == [], f"upward imports: {up}"
