@@ -148,6 +148,10 @@ def build_parser():
                     help="run in full mode (default: the fast mode of the tests)")
     gr.add_argument("--source", help="the repository holding the sources")
     gr.add_argument("--json", action="store_true")
+    for parser, func in ((g, _generate), (d, _design), (w, _walk), (lc, _limit_cycle),
+                         (o, _optimize), (c, _cache), (b, _bench), (s, _site),
+                         (r, _release), (gr, _grade)):
+        parser.set_defaults(func=func)
     return ap
 
 
@@ -237,7 +241,7 @@ def main(argv=None):
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
-        return _run(args)
+        return args.func(args)
     except (SystemExit2, BipedCourseError, ValueError, RuntimeError) as exc:
         print(f"{ap.prog}: error: {exc}", file=sys.stderr)
         return 2
@@ -287,7 +291,8 @@ def _optimize(args):
         out["verify"] = {"steps": res.n_steps, "stop_reason": res.stop_reason,
                          "speed": res.speed}
     out["wall_s"] = time.perf_counter() - t0
-    return out
+    _emit(out, args.json)
+    return 0
 
 
 def _site(args):
@@ -313,6 +318,7 @@ def _site(args):
               f"{res.wall:.0f} s)")
         for w in res.warnings:
             print(f"warning: {w}")
+    return 0
 
 
 def _release(args):
@@ -344,16 +350,12 @@ def _grade(args):
     return 0
 
 
-def _run(args):
-    if args.command == "release":
-        return _release(args)
-    if args.command == "grade":
-        return _grade(args)
-    if args.command == "generate" and args.shipped:
+def _generate(args):
+    """The ``generate`` command: a model as standalone modules, or the shipped models."""
+    if args.shipped:
         from .model.loader import write_shipped
         files = [str(f) for f in write_shipped()]
-        print(to_json({"files": files}) if args.json else "\n".join(files))
-    elif args.command == "generate":
+    else:
         from .model.symbolic import derive
         if not args.out:
             raise SystemExit2("generate: --out FOLDER is required (or --shipped)")
@@ -367,64 +369,78 @@ def _run(args):
                 outputs = None
         files = [str(f) for f in sym.generate(args.out, cse=not args.no_cse,
                                               outputs=outputs)]
-        print(to_json({"files": files}) if args.json else "\n".join(files))
-    elif args.command == "design":
-        from .control.design import design
-        res = design(args.dof, args.convention, args.outputs, args.zmax, args.vmax)
-        _emit(res.to_json(), args.json)
-    elif args.command == "walk":
-        from .course.plots import save_walk
-        if args.steps < 1:
-            raise SystemExit2(f"--steps {args.steps}: walk at least one step")
-        if args.save:
-            _writable_file(args.save, (".png", ".gif"))
-        wk = gaits.build(args.gait or gaits.default_walker(args.dof, args.convention))
-        res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
-                      Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
-                      progress=False, keep_every=args.keep_every)
-        out = res.summary()
-        out["gait"] = wk.name
-        if args.save and len(res.t):
-            import matplotlib
-            matplotlib.use("Agg")
-            out["saved"] = str(save_walk(res, args.save))
-        _emit(out, args.json)
-        if res.outcome.reason is StopReason.INTERRUPTED:
-            return 130
-    elif args.command == "limit-cycle":
-        from .sim.poincare import fixed_point
-        wk = gaits.build(args.gait or gaits.default_walker(args.dof, "physical"))
-        res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
-        if res.n_steps < args.warmup:
-            raise SystemExit2(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")
-        fp = fixed_point(wk.hybrid_system(), res.x_final)
-        out = {"gait": wk.name, "fixed_point": fp.x.tolist(),
-               "eigenvalues": [[float(e.real), float(e.imag)] for e in fp.eigenvalues],
-               "eigenvalues_abs": np.abs(fp.eigenvalues).tolist(),
-               "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
-               "newton_iterations": fp.iterations, "residual": fp.residual}
-        _emit(out, args.json)
-    elif args.command == "optimize":
-        _emit(_optimize(args), args.json)
-    elif args.command == "cache":
-        from .model import codegen
-        if args.clear:
-            out = {"root": str(codegen.cache_root()), "removed": codegen.clear_cache()}
-        else:
-            out = codegen.cache_info()
-        if args.json:
-            print(to_json(out))
-        elif args.clear:
-            print(f"removed {out['removed']} cache folder(s) under {out['root']}")
-        else:
-            print(f"cache: {out['root']} (current code {out['code']})")
-            for e in out["entries"]:
-                print(f"  {e['code']}/{e['model']}: {e['files']} files, "
-                      f"{e['bytes'] / 1024:.0f} kB{'' if e['current'] else ' (old code)'}")
-    elif args.command == "site":
-        _site(args)
-    elif args.command == "bench":
-        from . import bench
-        res = bench.run(args.only)
-        print(to_json(res) if args.json else bench.table(res))
+    print(to_json({"files": files}) if args.json else "\n".join(files))
+    return 0
+
+
+def _design(args):
+    """The ``design`` command: outputs, relative degree and the LQR of a model."""
+    from .control.design import design
+    res = design(args.dof, args.convention, args.outputs, args.zmax, args.vmax)
+    _emit(res.to_json(), args.json)
+    return 0
+
+
+def _walk(args):
+    """The ``walk`` command: a walk's summary (130 when interrupted), a figure if asked."""
+    from .course.plots import save_walk
+    if args.steps < 1:
+        raise SystemExit2(f"--steps {args.steps}: walk at least one step")
+    if args.save:
+        _writable_file(args.save, (".png", ".gif"))
+    wk = gaits.build(args.gait or gaits.default_walker(args.dof, args.convention))
+    res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
+                  Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
+                  progress=False, keep_every=args.keep_every)
+    out = res.summary()
+    out["gait"] = wk.name
+    if args.save and len(res.t):
+        import matplotlib
+        matplotlib.use("Agg")
+        out["saved"] = str(save_walk(res, args.save))
+    _emit(out, args.json)
+    return 130 if res.outcome.reason is StopReason.INTERRUPTED else 0
+
+
+def _limit_cycle(args):
+    """The ``limit-cycle`` command: the fixed point and eigenvalues after a warm-up walk."""
+    from .sim.poincare import fixed_point
+    wk = gaits.build(args.gait or gaits.default_walker(args.dof, "physical"))
+    res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
+    if res.n_steps < args.warmup:
+        raise SystemExit2(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")
+    fp = fixed_point(wk.hybrid_system(), res.x_final)
+    out = {"gait": wk.name, "fixed_point": fp.x.tolist(),
+           "eigenvalues": [[float(e.real), float(e.imag)] for e in fp.eigenvalues],
+           "eigenvalues_abs": np.abs(fp.eigenvalues).tolist(),
+           "period": fp.period, "speed": fp.speed, "fd_step": fp.step,
+           "newton_iterations": fp.iterations, "residual": fp.residual}
+    _emit(out, args.json)
+    return 0
+
+
+def _cache(args):
+    """The ``cache`` command: what the model cache holds, or empty it."""
+    from .model import codegen
+    if args.clear:
+        out = {"root": str(codegen.cache_root()), "removed": codegen.clear_cache()}
+    else:
+        out = codegen.cache_info()
+    if args.json:
+        print(to_json(out))
+    elif args.clear:
+        print(f"removed {out['removed']} cache folder(s) under {out['root']}")
+    else:
+        print(f"cache: {out['root']} (current code {out['code']})")
+        for e in out["entries"]:
+            print(f"  {e['code']}/{e['model']}: {e['files']} files, "
+                  f"{e['bytes'] / 1024:.0f} kB{'' if e['current'] else ' (old code)'}")
+    return 0
+
+
+def _bench(args):
+    """The ``bench`` command: every benchmark with its baseline, timed in the same run."""
+    from . import bench
+    res = bench.run(args.only)
+    print(to_json(res) if args.json else bench.table(res))
     return 0
