@@ -10,7 +10,8 @@ Main entry points::
 
 The package is layered, each layer importing only those before it:
 
-* :mod:`biped_course.errors` -- the exception hierarchy;
+* :mod:`biped_course.errors` and :mod:`biped_course.config` -- the exception
+  hierarchy; the settings (``biped_course.settings``, read from the environment once);
 * :mod:`biped_course.model` -- kinematics, Lagrange, impact, code generation, presets;
 * :mod:`biped_course.control` -- Lie derivatives, outputs, LQR, the controller;
 * :mod:`biped_course.sim` -- hybrid systems, the walker, its kernel, Poincare analysis;
@@ -20,12 +21,9 @@ The package is layered, each layer importing only those before it:
 
 Heavy modules (sympy) are imported on first use only.
 """
-import os as _os
+from .config import settings
 
 __version__ = "0.1.0"
-
-#: Fast mode for CI (BIPED_COURSE_FAST=1): notebooks shorten horizons, never checks.
-FAST = _os.environ.get("BIPED_COURSE_FAST") == "1"
 
 _LAZY = {
     "derive": ("model.symbolic", "derive"),
@@ -45,6 +43,8 @@ __all__ = sorted(_LAZY)
 
 
 def __getattr__(name):
+    if name == "FAST":                 # the fast mode of CI (BIPED_COURSE_FAST=1), live
+        return settings.fast
     if name in _LAZY:
         import importlib
         mod, attr = _LAZY[name]

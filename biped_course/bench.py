@@ -404,7 +404,7 @@ def _cold_walk(dof):
         cold = time.perf_counter() - t
         kernels = Path(d) / "kernels"
         for _ in range(600):                         # the background compile, at most 5 min
-            if list(kernels.glob("*.ready")) or not list(kernels.glob("*.lock")):
+            if list(kernels.rglob("*.ready")) or not list(kernels.rglob("*.lock")):
                 break
             time.sleep(0.5)
     return cold

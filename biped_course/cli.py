@@ -354,7 +354,9 @@ def _generate(args):
     """The ``generate`` command: a model as standalone modules, or the shipped models."""
     if args.shipped:
         from .model.loader import write_shipped
-        files = [str(f) for f in write_shipped()]
+        if args.out:
+            _writable_folder(args.out)
+        files = [str(f) for f in write_shipped(args.out)]
     else:
         from .model.symbolic import derive
         if not args.out:
@@ -421,11 +423,12 @@ def _limit_cycle(args):
 
 def _cache(args):
     """The ``cache`` command: what the model cache holds, or empty it."""
-    from .model import codegen
+    from .model import cache
+    from .sim.kernel import kernel_code
     if args.clear:
-        out = {"root": str(codegen.cache_root()), "removed": codegen.clear_cache()}
+        out = {"root": str(cache.cache_root()), "removed": cache.clear_cache()}
     else:
-        out = codegen.cache_info()
+        out = cache.cache_info({"kernels": kernel_code()})
     if args.json:
         print(to_json(out))
     elif args.clear:

@@ -70,10 +70,10 @@ def jit_cache():
                                  capture_output=True, text=True, timeout=120)
             assert out.returncode == 0, out.stderr
             for _ in range(360):                       # the background compile
-                if list((root / "kernels").glob("*.ready")):
+                if list((root / "kernels").rglob("*.ready")):
                     break
                 time.sleep(0.5)
             done.write_text(out.stdout)
         first = json.loads(done.read_text())
-    ready = bool(list((root / "kernels").glob("*.ready")))
+    ready = bool(list((root / "kernels").rglob("*.ready")))
     return {"root": root, "env": env, "code": COLD_WALK, "first": first, "ready": ready}

@@ -9,6 +9,7 @@ import json
 import os
 import subprocess
 import sys
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +18,8 @@ import pytest
 import biped_course
 import biped_course as bc
 from biped_course import gait
-from biped_course.model import codegen, loader
+from biped_course.errors import CacheWarning
+from biped_course.model import cache, loader, shipped
 from biped_course.sim import aot, kernel
 
 PACKAGE = Path(biped_course.__file__).parent
@@ -37,7 +39,7 @@ def test_the_install_compiled_the_kernel_ahead_of_time():
 
 
 def test_no_aot_falls_back_to_the_just_in_time_kernel(monkeypatch):
-    monkeypatch.setenv("BIPED_COURSE_NO_AOT", "1")
+    monkeypatch.setattr(bc.settings, "no_aot", True)
     assert kernel.aot_kernel() is None
 
 
@@ -138,42 +140,45 @@ def test_the_shipped_models_are_what_the_derivation_generates():
     """Pinned generated output: derived again, every shipped module is the same text, and
     the manifest names today's derivation code.  After changing the model code, run
     ``python -m biped_course generate --shipped``."""
-    manifest = json.loads((codegen.SHIPPED / "manifest.json").read_text())
+    manifest = json.loads((shipped.SHIPPED / "manifest.json").read_text())
     hint = "run: python -m biped_course generate --shipped"
-    assert manifest["source_hash"] == codegen.source_hash(), hint
+    assert manifest["source_hash"] == cache.source_hash(), hint
     for dof, coords, convention, losses in loader.SHIPPED_MODELS:
-        key = codegen.model_key(dof, coords, convention, losses)
+        key = cache.model_key(dof, coords, convention, losses)
         fresh = loader.derived_sources(dof, coords, convention, losses)
-        assert codegen.shipped_sources(key) == fresh, f"{key}: {hint}"
+        assert shipped.shipped_sources(key) == fresh, f"{key}: {hint}"
 
 
 def test_the_shipped_models_cover_the_registered_walkers():
-    shipped = {codegen.model_key(*m) for m in loader.SHIPPED_MODELS}
+    shipped = {cache.model_key(*m) for m in loader.SHIPPED_MODELS}
     for name in gait.names():
         s = gait.spec(name)
-        assert codegen.model_key(s.dof, "shape", s.convention) in shipped, name
+        assert cache.model_key(s.dof, "shape", s.convention) in shipped, name
         if s.convention == "physical":                  # the joint-losses chapter's
-            assert codegen.model_key(s.dof, "shape", s.convention, True) in shipped, name
+            assert cache.model_key(s.dof, "shape", s.convention, True) in shipped, name
 
 
 def test_a_shipped_model_that_fails_its_check_is_not_used(tmp_path, monkeypatch):
     import shutil
     folder = tmp_path / "generated"
-    shutil.copytree(codegen.SHIPPED, folder)
-    monkeypatch.setattr(codegen, "SHIPPED", folder)
+    shutil.copytree(shipped.SHIPPED, folder)
+    monkeypatch.setattr(shipped, "SHIPPED", folder)
     key = "dof3_shape_physical"
-    assert codegen.shipped_sources(key) is not None
-    assert codegen.shipped_sources("dof7_shape_physical") is None       # not shipped
+    assert shipped.shipped_sources(key) is not None
+    assert shipped.shipped_sources("dof7_shape_physical") is None       # not shipped
     f = folder / key / "dynamics.py"
     f.write_text(f.read_text().replace("J3", "50*J3"))
-    assert codegen.shipped_sources(key) is None                          # SHA-256 fails
-    monkeypatch.setenv("BIPED_COURSE_NO_SHIPPED", "1")
-    assert codegen.shipped_sources("dof5_shape_physical") is None        # switched off
-    monkeypatch.delenv("BIPED_COURSE_NO_SHIPPED")
+    assert shipped.shipped_sources(key) is None                          # SHA-256 fails
+    with bc.settings.override(no_shipped=True):
+        assert shipped.shipped_sources("dof5_shape_physical") is None    # switched off
     m = json.loads((folder / "manifest.json").read_text())
     m["source_hash"] = "0" * 12
     (folder / "manifest.json").write_text(json.dumps(m))
-    assert codegen.shipped_sources("dof5_shape_physical") is None        # other code
+    with pytest.warns(CacheWarning, match="generate --shipped"):          # other code: said
+        assert shipped.shipped_sources("dof5_shape_physical") is None
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                                   # once a process
+        assert shipped.shipped_sources("dof3_shape_physical") is None
 
 
 @pytest.mark.parametrize("dof,losses", [(3, False), (5, False), (5, True)])

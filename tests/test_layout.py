@@ -18,7 +18,7 @@ PKG = Path(bc.__file__).parent
 ROOT = PKG.parent
 
 #: the layers, lowest first; a module may import its own layer and those below it
-LAYERS = {"errors": 0, "model": 1, "control": 2, "sim": 3, "gait": 4, "course": 5,
+LAYERS = {"errors": 0, "config": 0, "model": 1, "control": 2, "sim": 3, "gait": 4, "course": 5,
           "cli": 6, "bench": 6, "site": 6, "grading": 6, "__main__": 6, "__init__": 7}
 
 
@@ -300,3 +300,29 @@ def test_readme_python_examples_run():
     ns = {}
     for block in blocks:
         exec(compile(block, "README.md", "exec"), ns)
+
+
+def test_the_environment_is_read_in_one_place():
+    """Only :mod:`biped_course.config` reads the ``BIPED_COURSE_*`` variables (the kernel
+    template, compiled outside the package, reads its one switch itself); the settings
+    go back into a child's environment unchanged."""
+    readers = set()
+    for path in PKG.rglob("*.py"):
+        if "generated" in path.parts:
+            continue
+        text = path.read_text()
+        if re.search(r"(environ\.get|getenv)\(\s*[\"']BIPED_COURSE_", text):
+            readers.add(path.relative_to(PKG).as_posix())
+    assert readers <= {"sim/kernel_template.py"}, readers
+    from biped_course.config import VARIABLES, Settings
+    s = Settings(fast=True, cache="/tmp/x", kernel="wait", no_aot=True)
+    env = s.environ({"PATH": "/bin", "BIPED_COURSE_NO_SHIPPED": "1"})
+    assert env["PATH"] == "/bin" and "BIPED_COURSE_NO_SHIPPED" not in env
+    assert Settings.from_environ(env) == s
+    assert set(VARIABLES) == {f for f in vars(s)}
+    with bc.settings.override(fast=not bc.settings.fast) as changed:
+        assert bc.FAST is changed.fast
+    assert bc.FAST is bc.settings.fast
+    with pytest.raises(AttributeError, match="no such setting: fats"):
+        with bc.settings.override(fats=True):
+            pass

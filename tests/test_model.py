@@ -461,7 +461,7 @@ def test_generated_modules_are_standalone(tmp_path, rng):
     np.testing.assert_allclose(json.loads(out.stdout), h_ref, rtol=1e-10, atol=1e-10,
                                err_msg="h from the standalone dynamics.py vs sympy lambdify")
     # the outputs module gives the controller's Lie derivatives
-    from biped_course.model.codegen import load_module
+    from biped_course.model.cache import load_module
     from biped_course.control.controller import Controller
     from biped_course.control.outputs import thesis_outputs
     outm = load_module(tmp_path / "outputs.py", "gen_outputs_test")

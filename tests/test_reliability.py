@@ -15,7 +15,7 @@ import pytest
 
 import biped_course as bc
 from biped_course import errors, gait
-from biped_course.model import codegen
+from biped_course.model import cache
 from biped_course.sim import poincare
 from biped_course.sim.outcomes import StopReason
 
@@ -81,7 +81,7 @@ def cache_copy(warm_cache, tmp_path):
     the folder of walk3's model in it."""
     root = tmp_path / "cache"
     shutil.copytree(warm_cache, root, copy_function=shutil.copy2)
-    folder = root / codegen.source_hash() / "dof3_shape_physical"
+    folder = root / "models" / cache.source_hash() / "dof3_shape_physical"
     assert (folder / "dynamics.py").exists()
     return root, folder
 
@@ -125,12 +125,12 @@ def test_a_damaged_generated_module_is_regenerated(cache_copy, reference, damage
     np.testing.assert_allclose(res["x"], reference["x"], atol=1e-12)
     warned = cache_warnings(err)
     assert len(warned) == 1 and str(f) in warned[0] and "regenerating" in warned[0], err
-    assert codegen.read_verified(f) is not None          # rewritten, and valid
+    assert cache.read_verified(f) is not None          # rewritten, and valid
 
 
 def test_a_damaged_kernel_and_pickle_are_regenerated(cache_copy, reference):
     root, folder = cache_copy
-    kern = next((root / "kernels").glob("kernel_*.py"))
+    kern = next((root / "kernels").rglob("kernel.py"))
     kern.write_text("def flow(:\n")
     (folder / "symbolic.pkl").write_bytes(b"\x80\x04 not a pickle")
     res, err = probe(root)
@@ -149,7 +149,7 @@ def test_a_broken_numba_cache_is_recompiled(cache_copy, which):
     small check_fall keeps the recompilation short; every kernel function goes through
     the same first-call guard.)"""
     root, folder = cache_copy
-    files = sorted((root / "kernels" / "__pycache__").glob(f"kernel_*.check_fall-*.{which}"))
+    files = sorted((root / "kernels").rglob(f"__pycache__/kernel.check_fall-*.{which}"))
     assert files, "the copied cache has no compiled check_fall"
     for f in files:
         f.write_bytes(f.read_bytes()[:40])
@@ -171,14 +171,23 @@ def test_cache_info_and_clear(cache_copy):
     root, folder = cache_copy
     env = {"BIPED_COURSE_CACHE": str(root)}
     info = strict_json(run("cache", "--info", "--json", env=env).stdout)
-    assert info["root"] == str(root) and info["code"] == codegen.source_hash()
+    assert info["root"] == str(root) and info["code"] == cache.source_hash()
     mine = [e for e in info["entries"] if e["model"] == "dof3_shape_physical" and e["current"]]
     # the three generated modules (copied from the shipped model: no pickle, not derived)
     assert mine and mine[0]["files"] >= 3 and mine[0]["bytes"] > 5_000
+    kern = [e for e in info["entries"] if e["model"] == "kernel"]
+    assert len(kern) == 1 and kern[0]["current"] and kern[0]["files"] >= 2   # py + ready
+    # a user's files beside the cache's, named like ours: none is the cache's to delete
     (root / "notes.txt").write_text("not ours")
+    theirs = [root / "0123456789ab", root / "models" / "fedcba987654", root / "kernels"
+              / "mine"]
+    for d in theirs:
+        d.mkdir(parents=True, exist_ok=True)
+        (d / "data.csv").write_text("1,2\n")
     out = run("cache", "--clear", "--json", env=env)
-    assert out.returncode == 0 and strict_json(out.stdout)["removed"] >= 1
+    assert out.returncode == 0 and strict_json(out.stdout)["removed"] == 2  # models, kernels
     assert not folder.exists() and (root / "notes.txt").exists()
+    assert all((d / "data.csv").read_text() == "1,2\n" for d in theirs)
     assert strict_json(run("cache", "--json", env=env).stdout)["entries"] == []
 
 
@@ -195,6 +204,19 @@ def test_an_unwritable_cache_falls_back_to_a_temporary_folder(tmp_path):
     assert len(warned) == 1 and "cannot write the model cache" in warned[0], out.stderr
 
 
+def test_a_device_as_the_cache_falls_back_without_reading_it():
+    """BIPED_COURSE_CACHE=/dev/zero: the warning names the path in its text; nothing
+    reads the device (a warning with the path as its file name made linecache read
+    /dev/zero without end)."""
+    out = run("walk", "--steps", "1", "--json", env={"BIPED_COURSE_CACHE": "/dev/zero"},
+              timeout=120)
+    assert out.returncode == 0, out.stderr
+    warned = cache_warnings(out.stderr)
+    assert len(warned) == 1 and "/dev/zero" in warned[0], out.stderr
+    assert len(out.stderr) < 2000, out.stderr[:2000]
+    assert strict_json(out.stdout)["steps"] == 1
+
+
 def test_a_failed_write_leaves_no_temporary_file(tmp_path, monkeypatch):
     target = tmp_path / "dynamics.py"
 
@@ -202,7 +224,7 @@ def test_a_failed_write_leaves_no_temporary_file(tmp_path, monkeypatch):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(Path, "write_text", full)
     with pytest.raises(OSError, match="No space"):
-        codegen.write_atomic(target, "x = 1\n")
+        cache.write_atomic(target, "x = 1\n")
     assert list(tmp_path.iterdir()) == []
 
 

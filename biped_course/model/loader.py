@@ -9,7 +9,7 @@ the one module of the model layer that knows both sides: :mod:`.symbolic` (sympy
 """
 from __future__ import annotations
 
-from . import codegen
+from . import cache, shipped
 from .checks import check_convention, check_dof
 from .numeric import PARTS, NumericModel
 
@@ -19,7 +19,7 @@ def ensure_generated(dof, coords, convention, losses=False):
 
     On a cache miss the modules are written to the disk cache first: copied from the
     package when it ships them for this derivation code
-    (:func:`~biped_course.model.codegen.shipped_sources`), else derived with sympy.
+    (:func:`~biped_course.model.shipped.shipped_sources`), else derived with sympy.
 
     Parameters
     ----------
@@ -45,12 +45,12 @@ def ensure_generated(dof, coords, convention, losses=False):
     check_convention(convention)
     dof = check_dof(dof, coords)
 
-    key = codegen.model_key(dof, coords, convention, losses)
+    key = cache.model_key(dof, coords, convention, losses)
 
     def sources():
-        shipped = codegen.shipped_sources(key)
-        return derived_sources(dof, coords, convention, losses) if shipped is None else shipped
-    return codegen.cached_modules(key, PARTS, sources)
+        ready = shipped.shipped_sources(key)
+        return derived_sources(dof, coords, convention, losses) if ready is None else ready
+    return cache.cached_modules(key, PARTS, sources)
 
 
 def derived_sources(dof, coords="shape", convention="physical", losses=False):
@@ -87,17 +87,17 @@ def write_shipped(folder=None):
     Parameters
     ----------
     folder : path, optional
-        The destination; :data:`~biped_course.model.codegen.SHIPPED` by default.
+        The destination; :data:`~biped_course.model.shipped.SHIPPED` by default.
 
     Returns
     -------
     list of pathlib.Path
         The files written.
     """
-    models = {codegen.model_key(dof, coords, convention, losses):
+    models = {cache.model_key(dof, coords, convention, losses):
               derived_sources(dof, coords, convention, losses)
               for dof, coords, convention, losses in SHIPPED_MODELS}
-    return codegen.write_shipped_sources(models, folder)
+    return shipped.write_shipped_sources(models, folder)
 
 
 def numeric_model(dof, params=None, coords="shape", convention="physical", losses=False):

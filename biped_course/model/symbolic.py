@@ -13,13 +13,13 @@ from pathlib import Path
 
 import sympy as sp
 
-from . import codegen
+from . import cache, codegen
 from .impact import extended_model
 from .checks import check_convention, check_dof
 from .lagrange import joint_neighbours, kinetic_energy_direct, swing_model
 
 _MEMORY = {}
-model_key = codegen.model_key
+model_key = cache.model_key
 
 
 class SymbolicModel:
@@ -325,10 +325,10 @@ class SymbolicModel:
             sources["outputs"] = self.outputs_source(outputs, cse=cse)
         for part, src in sources.items():
             path = folder / f"{prefix}{part}.py"
-            codegen.write_atomic(path, src)
+            cache.write_atomic(path, src)
             written.append(path)
         path = folder / f"{prefix}model.tex"
-        codegen.write_atomic(path, self.latex_document())
+        cache.write_atomic(path, self.latex_document())
         written.append(path)
         return written
 
@@ -386,7 +386,7 @@ class SymbolicModel:
             For a bad parameter set.
         """
         from .numeric import PARTS, NumericModel
-        return NumericModel(codegen.cached_modules(self.key, PARTS, self.part_sources), params)
+        return NumericModel(cache.cached_modules(self.key, PARTS, self.part_sources), params)
 
 
 def derive(dof, convention="physical", coords="shape", losses=False):
@@ -430,9 +430,9 @@ def derive(dof, convention="physical", coords="shape", losses=False):
     key = model_key(dof, coords, convention, losses)
     if key in _MEMORY:
         return _MEMORY[key]
-    path = codegen.cache_dir(key) / "symbolic.pkl"
+    path = cache.cache_dir(key) / "symbolic.pkl"
     model = None
-    raw = codegen.read_verified(path)
+    raw = cache.read_verified(path)
     if raw is not None:
         try:
             model = pickle.loads(raw)
@@ -440,10 +440,10 @@ def derive(dof, convention="physical", coords="shape", losses=False):
             model = None
     if model is None:
         if path.exists():
-            codegen._stale(path, "content changed or unreadable")
+            cache.stale(path, "content changed or unreadable")
         model = SymbolicModel(dof, coords, convention, losses)
         try:
-            codegen.write_verified(path, pickle.dumps(model))
+            cache.write_verified(path, pickle.dumps(model))
         except OSError:
             pass                # a full or read-only disk: the model still works in memory
     _MEMORY[key] = model

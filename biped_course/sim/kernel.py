@@ -33,7 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import codegen
+from ..config import settings
+from ..model import cache
 from . import aot
 
 #: the kernel's status codes (:data:`kernel_template.RUNNING` ...)
@@ -58,17 +59,28 @@ def mode():
         For a value that is not one of :data:`MODES`.
     """
     from ..errors import SimulationError
-    m = os.environ.get("BIPED_COURSE_KERNEL", "auto")
+    m = settings.kernel
     if m not in MODES:
         raise SimulationError(f"BIPED_COURSE_KERNEL={m!r}: use one of {MODES}")
     return m
 
 
+def kernel_code():
+    """The hash of the kernel template, which names its cache entries."""
+    return aot.template_hash(TEMPLATE.read_text())
+
+
 def _paths():
-    template = TEMPLATE.read_text()
-    stem = f"kernel_{aot.template_hash(template)}"
-    folder = codegen.cache_root() / "kernels"
-    return template, folder / f"{stem}.py", folder / f"{stem}.ready", folder / f"{stem}.lock"
+    root = cache.cache_root()
+    if root not in _PATHS:
+        template = TEMPLATE.read_text()
+        folder = cache.entry_dir("kernels", aot.template_hash(template), "kernel")
+        _PATHS[root] = (template, folder / "kernel.py", folder / "kernel.ready",
+                        folder / "kernel.lock")
+    return _PATHS[root]
+
+
+_PATHS = {}
 
 
 def aot_kernel():
@@ -81,7 +93,7 @@ def aot_kernel():
         ``COMPILED = True`` and ``AOT`` its file; None when there is no module built from
         this template, or ``BIPED_COURSE_NO_AOT`` or ``BIPED_COURSE_NO_NUMBA`` is set.
     """
-    if os.environ.get("BIPED_COURSE_NO_AOT") or os.environ.get("BIPED_COURSE_NO_NUMBA"):
+    if settings.no_aot or settings.no_numba:
         return None
     if _STATE["aot"] is None:
         try:
@@ -114,8 +126,8 @@ def kernel():
         return k
     if _STATE["module"] is None:
         template, path, _, _ = _paths()
-        name = f"biped_course_gen.kernels.{path.stem}"
-        _STATE["module"] = SafeKernel(codegen.load_verified_module(path, name, lambda: template),
+        name = f"biped_course_gen.kernels.kernel_{path.parent.parent.name}"
+        _STATE["module"] = SafeKernel(cache.load_verified_module(path, name, lambda: template),
                                       path, name)
     return _STATE["module"]
 
@@ -129,7 +141,7 @@ def is_ready():
         True when the kernel was compiled at install time, a compilation finished on
         this machine (a marker file beside the kernel), or numba is not used.
     """
-    if os.environ.get("BIPED_COURSE_NO_NUMBA") or aot_kernel() is not None:
+    if settings.no_numba or aot_kernel() is not None:
         return True
     return _paths()[2].exists()
 
@@ -173,7 +185,7 @@ def _spawn_compile():
                          stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                          stderr=subprocess.DEVNULL, start_new_session=True,
                          preexec_fn=lambda: os.nice(10),      # the walk in front goes first
-                         env={**os.environ, "BIPED_COURSE_KERNEL": "wait"})
+                         env={**settings.environ(), "BIPED_COURSE_KERNEL": "wait"})
     except OSError:
         pass                      # no background compile: the numpy path still walks
 
@@ -191,7 +203,7 @@ def compile_now():
     t0 = time.perf_counter()
     aot.exercise(kernel())
     _, _, ready, lock = _paths()
-    codegen.write_atomic(ready, f"{time.perf_counter() - t0:.1f} s\n")
+    cache.write_atomic(ready, f"{time.perf_counter() - t0:.1f} s\n")
     lock.unlink(missing_ok=True)
     return time.perf_counter() - t0
 
@@ -267,11 +279,11 @@ class SafeKernel:
         from ..errors import CacheWarning
         for f in (self._path.parent / "__pycache__").glob(f"{self._path.stem}.*.nb[ic]"):
             f.unlink(missing_ok=True)
-        warnings.warn_explicit(f"numba cache of the kernel failed to load "
-                               f"({type(exc).__name__}: {exc}); compiling again",
-                               CacheWarning, filename=str(self._path), lineno=0)
+        warnings.warn(f"numba cache of the kernel {self._path} failed to load "
+                      f"({type(exc).__name__}: {exc}); compiling again", CacheWarning,
+                      stacklevel=2)
         sys.modules.pop(self._name, None)
-        self._module = codegen.load_module(self._path, self._name)
+        self._module = cache.load_module(self._path, self._name)
 
 
 class FastModel:
