@@ -24,8 +24,30 @@ from .sim.outcomes import StopReason
 
 
 class _Parser(argparse.ArgumentParser):
+    #: errors as JSON on stdout too (set by :func:`main` when ``--json`` is given)
+    json_errors = False
+
     def error(self, message):
+        _error_json(message, 2, self.json_errors)
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _error_json(message, status, as_json):
+    """Under ``--json``, an error is also one JSON object on stdout: ``error``, ``status``."""
+    if as_json:
+        print(json.dumps({"error": str(message), "status": status}), flush=True)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised where the program is, so that it ends as Ctrl-C does."""
+
+
+_TERMINATED = {"seen": False}
+
+
+def _on_sigterm(signum, frame):
+    _TERMINATED["seen"] = True
+    raise Terminated()
 
 
 def _model_args(p, dofs=None):
@@ -66,8 +88,10 @@ def build_parser():
     d.add_argument("--json", action="store_true")
 
     w = sub.add_parser("walk", help="walk a registered gait (thesis 3.3, 3.5)")
-    w.add_argument("--dof", type=int, default=3, choices=gaits.dofs())
-    w.add_argument("--convention", default="physical", choices=["physical", "thesis"])
+    w.add_argument("--dof", type=int, choices=gaits.dofs(),
+                   help="the model's links (default 3; with --gait, the gait's)")
+    w.add_argument("--convention", choices=["physical", "thesis"],
+                   help="the model's convention (default physical; with --gait, the gait's)")
     w.add_argument("--gait", choices=gaits.names(),
                    help="a walker by name (default: the dof's default walker)")
     w.add_argument("--steps", type=int, default=10)
@@ -82,7 +106,8 @@ def build_parser():
     w.add_argument("--json", action="store_true")
 
     lc = sub.add_parser("limit-cycle", help="fixed point and Poincare eigenvalues")
-    lc.add_argument("--dof", type=int, default=3, choices=gaits.dofs())
+    lc.add_argument("--dof", type=int, choices=gaits.dofs(),
+                    help="the model's links (default 3; with --gait, the gait's)")
     lc.add_argument("--gait", choices=gaits.names(),
                     help="a walker by name (default: the dof's default physical walker)")
     lc.add_argument("--warmup", type=int, default=20)
@@ -238,21 +263,39 @@ def main(argv=None):
         cause; 2 when the input or the robot is at fault; 130 when interrupted
         (Ctrl-C), after printing what was done so far.
     """
+    import signal
+    argv = sys.argv[1:] if argv is None else list(argv)
+    as_json = "--json" in argv
+    _Parser.json_errors = as_json
+    _TERMINATED["seen"] = False
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
-        return args.func(args)
+        old = signal.signal(signal.SIGTERM, _on_sigterm)
+    except ValueError:                  # not the main thread: SIGTERM keeps its handler
+        old = None
+    try:
+        status = args.func(args)
     except (SystemExit2, BipedCourseError, ValueError, RuntimeError) as exc:
         print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+        _error_json(exc, 2, as_json)
         return 2
     except OSError as exc:
         where = exc.filename or ""
-        print(f"{ap.prog}: error: {where}{': ' if where else ''}{exc.strerror or exc}",
-              file=sys.stderr)
+        message = f"{where}{': ' if where else ''}{exc.strerror or exc}"
+        print(f"{ap.prog}: error: {message}", file=sys.stderr)
+        _error_json(message, 1, as_json)
         return 1
-    except KeyboardInterrupt:
-        print(f"{ap.prog}: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        status = 143 if isinstance(exc, Terminated) else 130
+        print(f"{ap.prog}: {'terminated' if status == 143 else 'interrupted'}",
+              file=sys.stderr)
+        _error_json("terminated" if status == 143 else "interrupted", status, as_json)
+        return status
+    finally:
+        if old is not None:
+            signal.signal(signal.SIGTERM, old)
+    return 143 if status == 130 and _TERMINATED["seen"] else status
 
 
 def _optimize(args):
@@ -291,7 +334,16 @@ def _optimize(args):
         out["verify"] = {"steps": res.n_steps, "stop_reason": res.stop_reason,
                          "speed": res.speed}
     out["wall_s"] = time.perf_counter() - t0
+    if not r["feasible"]:                # the gait cannot do what was asked: status 2
+        from .gait.optimizer import CONSTRAINTS
+        worst = int(np.argmin(r["constraints"]))
+        out["error"] = (f"no feasible gait at --speed {args.speed:g}: it reached "
+                        f"{r['speed']:.3f} m/s, the {CONSTRAINTS[worst]} constraint at "
+                        f"{r['constraints'][worst]:+.3g}; {r['message']}")
     _emit(out, args.json)
+    if "error" in out:
+        print(f"python -m biped_course: error: {out['error']}", file=sys.stderr)
+        return 2
     return 0
 
 
@@ -383,6 +435,22 @@ def _design(args):
     return 0
 
 
+def _walker_name(args, convention):
+    """The walker that ``--gait``, ``--dof`` and ``--convention`` name together.
+
+    Without ``--gait``, the default walker of the dof (3) and convention (physical);
+    with it, any ``--dof`` or ``--convention`` given must be the gait's own."""
+    if args.gait is None:
+        return gaits.default_walker(args.dof or 3, convention or "physical")
+    s = gaits.spec(args.gait)
+    for flag, given, own in (("--dof", args.dof, s.dof), ("--convention", convention,
+                                                           s.convention)):
+        if given is not None and given != own:
+            raise SystemExit2(f"--gait {args.gait} is a {flag.strip('-')} {own} walker, "
+                              f"not {flag} {given}: give one of the two")
+    return args.gait
+
+
 def _walk(args):
     """The ``walk`` command: a walk's summary (130 when interrupted), a figure if asked."""
     from .course.plots import save_walk
@@ -390,7 +458,7 @@ def _walk(args):
         raise SystemExit2(f"--steps {args.steps}: walk at least one step")
     if args.save:
         _writable_file(args.save, (".png", ".gif"))
-    wk = gaits.build(args.gait or gaits.default_walker(args.dof, args.convention))
+    wk = gaits.build(_walker_name(args, args.convention))
     res = wk.walk(args.steps, wk.gait["q0"], wk.gait["dq0"], tstep=args.tstep,
                   Ts=args.Ts, method=args.method, rtol=args.rtol, atol=args.atol,
                   progress=False, keep_every=args.keep_every)
@@ -407,7 +475,7 @@ def _walk(args):
 def _limit_cycle(args):
     """The ``limit-cycle`` command: the fixed point and eigenvalues after a warm-up walk."""
     from .sim.poincare import fixed_point
-    wk = gaits.build(args.gait or gaits.default_walker(args.dof, "physical"))
+    wk = gaits.build(_walker_name(args, None))
     res = wk.walk(args.warmup, wk.gait["q0"], wk.gait["dq0"], progress=False)
     if res.n_steps < args.warmup:
         raise SystemExit2(f"the gait did not walk {args.warmup} steps: {res.stop_reason}")

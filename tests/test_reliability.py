@@ -312,6 +312,29 @@ def test_ctrl_c_returns_the_steps_walked_so_far(w3):
     assert res["t_final"] == pytest.approx(same.t_final, rel=1e-12)
 
 
+def test_a_signal_while_a_step_is_recorded_waits_for_the_record():
+    """Interrupts.held: Ctrl-C inside the block is delivered when it ends, whole; with
+    deliver=False it is only noted; outside a block it raises at once."""
+    from biped_course.sim.interrupts import Interrupts
+    done = []
+    with Interrupts() as irq:
+        with pytest.raises(KeyboardInterrupt):
+            with irq.held():
+                os.kill(os.getpid(), signal.SIGINT)
+                done.append("first")              # still runs: the signal waits
+                done.append("second")
+        assert done == ["first", "second"] and irq.seen
+        with irq.held(deliver=False):
+            os.kill(os.getpid(), signal.SIGINT)
+            done.append("third")
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(10 ** 6):              # raised at once, inside the loop
+                pass
+    assert done == ["first", "second", "third"]
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
 def test_an_interrupt_inside_a_step_keeps_the_steps_before(w3, monkeypatch):
     calls = {"n": 0}
     real = w3.phase
@@ -439,3 +462,76 @@ def test_bench_with_an_unknown_name():
     out = run("bench", "--only", "bogus")
     assert out.returncode == 2 and "unknown benchmark(s) ['bogus']" in out.stderr
     assert len(out.stderr.strip().splitlines()) == 1
+
+
+# ---------------------------------------------------------------------------
+# the command line: errors as JSON under --json, SIGTERM, flags that conflict
+# ---------------------------------------------------------------------------
+@pytest.mark.parametrize("args,status,culprit", [
+    (["walk", "--steps", "0", "--json"], 2, "--steps"),
+    (["walk", "--bogus", "--json"], 2, "--bogus"),
+    (["walk", "--dof", "5", "--gait", "walk3", "--json"], 2, "--dof 5"),
+    (["walk", "--convention", "thesis", "--gait", "walk3", "--json"], 2, "--convention"),
+    (["limit-cycle", "--dof", "5", "--gait", "walk3", "--json"], 2, "--dof 5"),
+    (["walk", "--save", "/nonexistent/w.png", "--json"], 1, "/nonexistent"),
+])
+def test_errors_under_json_are_json(args, status, culprit):
+    """Under --json an error is one JSON object on stdout with an ``error`` key (and the
+    one line on stderr, as without --json); the conflicting --dof, --convention and
+    --gait are refused instead of one of them being ignored."""
+    out = run(*args)
+    assert out.returncode == status, out.stderr
+    err = strict_json(out.stdout)
+    assert set(err) == {"error", "status"} and err["status"] == status
+    assert culprit in err["error"] and culprit in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1, out.stderr
+
+
+def test_sigterm_keeps_the_walk_like_ctrl_c(w3):
+    """SIGTERM once two phases have ended: the walk walked so far is printed, status 143."""
+    p = probed("walk", "--steps", "2000", "--json")
+    seen = 0
+    for line in p.stderr:
+        seen += line.startswith("phase done")
+        if seen >= 3:
+            break
+    p.send_signal(signal.SIGTERM)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 143, err
+    res = strict_json(out)
+    assert res["stop_reason"].startswith("interrupted") and 2 <= res["steps"] < 2000
+    same = w3.walk(res["steps"], w3.gait["q0"], w3.gait["dq0"])
+    assert res["speed"] == pytest.approx(same.speed, rel=1e-12)
+
+
+@pytest.mark.parametrize("speed", [0, -1, float("nan"), float("inf"), "fast"])
+def test_optimize_refuses_a_speed_that_is_no_speed(speed):
+    with pytest.raises(errors.DesignError, match="speed = .*positive, finite"):
+        gait.optimize("rabbit5_hzd", speed=speed, progress=False)
+
+
+@pytest.mark.slow
+def test_optimize_that_cannot_reach_the_speed_exits_2():
+    """100 m/s: the optimizer ends infeasible; the command says which constraint fails
+    (the JSON keeps the numbers, with ``feasible`` false and an ``error``), status 2."""
+    out = run("optimize", "--speed", "100", "--maxiter", "5", "--json")
+    assert out.returncode == 2, out.stderr
+    res = strict_json(out.stdout)
+    assert res["feasible"] is False and "no feasible gait at --speed 100" in res["error"]
+    assert "constraint" in out.stderr.strip().splitlines()[-1]
+
+
+@pytest.mark.parametrize("u_max", [float("nan"), 0.0, -5.0, [10.0, float("nan")], "big"])
+def test_a_torque_limit_that_is_no_limit_is_refused(w3, u_max):
+    """NaN used to pass (NaN <= 0 is false) and switched saturation off."""
+    with pytest.raises(errors.DesignError, match="u_max"):
+        w3.with_(u_max=u_max)
+
+
+def test_a_walk_of_no_time_has_no_speed_and_no_warning(recwarn):
+    """thesis3 under its contact rule: the first 'step' is an impact at t = 0 (the
+    printed initial state has the swing foot under the ground, erratum 5)."""
+    res = gait.walk("thesis3", 1)
+    assert res.n_steps == 1 and res.step_times[0] == 0.0
+    assert np.isnan(res.speed)
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]

@@ -68,9 +68,14 @@ class Controller:
         if self.K.shape != (m, 2 * m):
             raise DesignError(f"K has shape {self.K.shape}, expected {(m, 2 * m)}")
         if u_max is not None:
-            u_max = np.broadcast_to(np.asarray(u_max, float), (m,)).copy()
-            if np.any(u_max <= 0):
-                raise DesignError(f"u_max = {u_max.tolist()}: torque limits must be positive")
+            try:
+                u_max = np.broadcast_to(np.asarray(u_max, float), (m,)).copy()
+            except (TypeError, ValueError):
+                raise DesignError(f"u_max = {u_max!r}: give one torque limit, or one per "
+                                  f"input ({m}) [N m]") from None
+            if not np.all(u_max > 0):             # NaN too: it would switch saturation off
+                raise DesignError(f"u_max = {u_max.tolist()}: torque limits must be positive "
+                                  "numbers [N m] (inf for none)")
         self.u_max = u_max
         self.cond_max = cond_max
         self._B = model.B

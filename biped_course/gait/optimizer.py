@@ -42,6 +42,11 @@ DEFAULTS = {"mu": 0.6, "u_limit": 150.0, "clearance": 0.02, "clearance_window": 
             "ground_window": (0.1, 0.9), "normal_min": 0.1, "liftoff_min": 0.01,
             "delta_sq_max": 0.95, "samples": 65}
 
+#: what each entry of :func:`evaluate_gait`'s ``g`` (>= 0 when met) holds
+CONSTRAINTS = ("phase velocity", "delta_zero^2 limit", "normal force", "friction cone",
+               "impact normal", "impact friction cone", "lift-off", "clearance",
+               "swing foot above the ground", "torque limit")
+
 _END = {3: lambda a, t: [t, PI - a],                  # torso, swing leg
         5: lambda a, t: [0.0, PI - a, 0.0, t]}        # stance knee, swing thigh, knee, torso
 
@@ -219,6 +224,11 @@ def optimize(walker_name="rabbit5_hzd", speed=0.75, start=None, limits=None, max
     from scipy.optimize import minimize
 
     from .registry import build
+    if isinstance(speed, bool) or not isinstance(speed, (int, float, np.floating, np.integer)) \
+            or not 0 < float(speed) < np.inf:
+        raise DesignError(f"speed = {speed!r}: the requested speed must be a positive, finite "
+                          "number [m/s]")
+    speed = float(speed)
     t_wall = time.perf_counter()
     lim = {**DEFAULTS, **(limits or {})}
     if start is None:

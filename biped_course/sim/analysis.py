@@ -4,7 +4,7 @@ The model behind a walk assumes things the simulation never checks: the stance f
 an ideal pivot (the ground may push it and hold it sideways, but never pull it down),
 the impact is a perfectly plastic contact at the landing foot that does not slip
 (2.64)-(2.65), and the trailing foot leaves the ground at the impact.  This module
-measures, along a :class:`~biped_course.sim.walker.WalkResult`, what those
+measures, along a :class:`~biped_course.sim.results.WalkResult`, what those
 assumptions demand:
 
 * :func:`walk_forces` -- the stance foot's ground reaction (the pin's force,

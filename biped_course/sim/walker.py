@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 import numbers
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -22,8 +21,10 @@ from ..control.controller import Controller
 from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
 from ..model.numeric import as_state
 from .hybrid import HybridSystem, Phase, check_method, jacobian, rk4_step
+from .interrupts import Interrupts
 from .kernel import STATUS, kernel, model_arrays, ready_kernel
 from .outcomes import Outcome, StopReason
+from .results import Step, WalkResult
 
 
 def rk4_amplification(z):
@@ -115,181 +116,6 @@ def _count(v, name):
     if isinstance(v, bool) or not isinstance(v, numbers.Integral) or v < 1:
         raise SimulationError(f"{name} = {v!r}: must be a whole number >= 1")
     return int(v)
-
-
-@dataclass
-class Step:
-    """One completed or interrupted step.
-
-    Parameters
-    ----------
-    index : int
-        Step number.
-    t0 : float
-        Time the step started [s].
-    duration : float
-        Duration [s].
-    status : str
-        How it ended ('impact', 'fall', 'timeout', ...).
-    length : float, optional
-        Stance-to-landing-foot distance [m].
-    F : ndarray, optional
-        Impact impulse [N s].
-    friction_ratio : float, optional
-        |F_x / F_y| of the impact (2.64).
-    liftoff : float, optional
-        Vertical velocity of the trailing (old stance) foot right after the impact
-        [m/s]; > 0 when it lifts off.
-    """
-    index: int
-    t0: float
-    duration: float
-    status: str
-    length: float = float("nan")      # stance-to-landing-foot distance [m]
-    F: np.ndarray = None              # impact impulse [N s]
-    friction_ratio: float = float("nan")
-    liftoff: float = float("nan")     # trailing foot's vertical take-off velocity [m/s]
-
-
-@dataclass
-class WalkResult:
-    """What a walk produced.
-
-    Samples every Ts: ``t``, ``q``, ``dq``, the controller's torques ``M`` and the
-    saturated inputs ``u``, outputs ``y`` and ``dy``, ``cond`` (of the decoupling
-    matrix), ``step`` (index of the step a sample belongs to) and ``stance_x`` (world
-    x of the stance foot).  ``points`` and ``cog`` are world positions, computed on
-    first use.
-
-    Parameters
-    ----------
-    walker : Walker
-        The walker that walked.
-    t : ndarray, shape (N,)
-        Sample times [s].
-    q, dq : ndarray, shape (N, n)
-        Joint coordinates [rad] and velocities [rad/s].
-    M, u : ndarray, shape (N, m)
-        The controller's torques and the saturated inputs [N m].
-    y, dy : ndarray, shape (N, m)
-        Outputs [rad] and their rates [rad/s].
-    cond : ndarray, shape (N,)
-        Condition number of the decoupling matrix.
-    step : ndarray of int, shape (N,)
-        Index of the step each sample belongs to.
-    stance_x : ndarray, shape (N,)
-        World x of the stance foot [m].
-    steps : list of Step
-        The steps.
-    outcome : Outcome
-        How the walk ended.
-    x_final : ndarray
-        The state the next step would start from.
-    t_final : float
-        Time at the end [s].
-    stance_x_final : float
-        World x of the stance foot at the end [m].
-    wall_s : float, optional
-        Wall-clock time of the walk [s].
-    """
-    walker: object
-    t: np.ndarray
-    q: np.ndarray
-    dq: np.ndarray
-    M: np.ndarray
-    u: np.ndarray
-    y: np.ndarray
-    dy: np.ndarray
-    cond: np.ndarray
-    step: np.ndarray
-    stance_x: np.ndarray
-    steps: list
-    outcome: Outcome
-    x_final: np.ndarray               # the state the next step would start from
-    t_final: float
-    stance_x_final: float
-    wall_s: float = 0.0
-    _points: np.ndarray = field(default=None, repr=False)
-
-    @property
-    def stop_reason(self):
-        """The outcome in words (:meth:`Outcome.sentence`)."""
-        return self.outcome.sentence()
-
-    @property
-    def fell(self):
-        return self.outcome.fell
-
-    @property
-    def n_steps(self):
-        """Completed steps (ended by an impact)."""
-        return sum(1 for s in self.steps if s.status == "impact")
-
-    @property
-    def step_times(self):
-        return np.array([s.duration for s in self.steps if s.status == "impact"])
-
-    @property
-    def step_lengths(self):
-        return np.array([s.length for s in self.steps if s.status == "impact"])
-
-    @property
-    def impact_times(self):
-        return np.array([s.t0 + s.duration for s in self.steps if s.status == "impact"])
-
-    @property
-    def period(self):
-        """The last completed step's duration [s] (the gait's period once converged)."""
-        st = self.step_times
-        return float(st[-1]) if len(st) else float("nan")
-
-    @property
-    def speed(self):
-        """Average walking speed over the completed steps [m/s]."""
-        st = self.step_times
-        return float(self.step_lengths.sum() / st.sum()) if len(st) else float("nan")
-
-    @property
-    def points(self):
-        """World positions of p_0..p_n at every sample, shape (N, n+1, 2)."""
-        if self._points is None:
-            sin, cos, _, Lam, _ = self._structure()
-            P = np.stack([sin @ Lam.T, cos @ Lam.T], axis=-1)
-            P[:, :, 0] += self.stance_x[:, None]
-            self._points = P
-        return self._points
-
-    def _structure(self):
-        """sin and cos of every link orientation at every sample, and the model's
-        endpoint and centre-of-mass matrices (p_i = sum_j Lambda_ij u(psi_j)): positions
-        of all samples in a few matrix products."""
-        mdl = self.walker.model
-        psi = self.q @ mdl.dyn.PSI_A.T + mdl.dyn.PSI_B
-        _, _, _, Lam, kappa = mdl.dyn.structure(mdl.p)
-        return np.sin(psi), np.cos(psi), psi, Lam, kappa
-
-    @property
-    def cog(self):
-        """World centre of gravity (3.3) at every sample, shape (N, 2)."""
-        sin, cos, _, _, kappa = self._structure()
-        m = self.walker.model.masses
-        w = (m @ kappa) / m.sum()                # cog = sum_i m_i p_gi / sum_i m_i
-        c = np.column_stack([sin @ w, cos @ w])
-        c[:, 0] += self.stance_x
-        return c
-
-    def summary(self):
-        """The walk in a few numbers.
-
-        Returns
-        -------
-        dict
-            ``steps``, ``fell``, ``stop_reason``, ``period`` [s], ``speed`` [m/s],
-            ``wall_s`` and ``t_final`` [s].
-        """
-        return {"steps": self.n_steps, "fell": self.fell, "stop_reason": self.stop_reason,
-                "period": self.period, "speed": self.speed, "wall_s": self.wall_s,
-                "t_final": self.t_final}
 
 
 class Walker:
@@ -734,67 +560,82 @@ class Walker:
         chunks, step_list = [], []
         outcome = Outcome(StopReason.WALKED, steps)
         kept = 0                                     # samples seen, for keep_every
-        for k in range(steps):
-            here = k0 + k + 1
-            if t0 >= Tsim:
-                outcome = Outcome(StopReason.TSIM, here, t0, Tsim)
-                break
+        # a step is computed first and recorded in one held block: an interrupt
+        # anywhere keeps the steps recorded before it, whole
+        with Interrupts() as irq:
             try:
-                if method.lower() == "rk4":
-                    self.check_rk4_step(x, Ts)
-                ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol, atol)
-            except IntegratorStepError as exc:
-                outcome = Outcome(StopReason.STEP_TOO_LARGE, here, t0, error=exc)
-                break
-            except SingularDecouplingError as exc:
-                outcome = Outcome(StopReason.SINGULAR, here, t0, error=exc)
-                break
-            except (KeyboardInterrupt, SystemError) as exc:
-                if isinstance(exc, SystemError) and not _interrupted(exc):
-                    raise
-                outcome = Outcome(StopReason.INTERRUPTED, here, t0)
-                break
-            keep = (np.arange(kept, kept + len(ph.t)) % keep_every) == 0
-            kept += len(ph.t)
-            chunks.append((ph.t[keep] + t0, ph.x[keep], CO[keep], np.full(keep.sum(), k0 + k),
-                           np.full(keep.sum(), x_st)))
-            step = Step(k0 + k, t0, ph.t_event, ph.status)
-            step_list.append(step)
-            if ph.status == "impact":
-                xe = ph.x_event
-                r = self.model.impact(xe[:n], xe[n:])
-                step.length = float(self.model.kin.positions(xe[:n], self.model.p)
-                                    [self.model.swing_foot_index, 0])
-                step.F, step.friction_ratio = r.F, r.friction_ratio
-                step.liftoff = float(r.dq_extended[-1])
-                x_st += step.length
-                x = np.concatenate([r.q, r.dq])
-                t0 += ph.t_event
+                for k in range(steps):
+                    here = k0 + k + 1
+                    if t0 >= Tsim:
+                        outcome = Outcome(StopReason.TSIM, here, t0, Tsim)
+                        break
+                    try:
+                        if method.lower() == "rk4":
+                            self.check_rk4_step(x, Ts)
+                        ph, CO, pt = self.phase(x, Ts, min(tstep, Tsim - t0), method, rtol,
+                                                atol)
+                    except IntegratorStepError as exc:
+                        outcome = Outcome(StopReason.STEP_TOO_LARGE, here, t0, error=exc)
+                        break
+                    except SingularDecouplingError as exc:
+                        outcome = Outcome(StopReason.SINGULAR, here, t0, error=exc)
+                        break
+                    except SystemError as exc:
+                        if not _interrupted(exc):
+                            raise
+                        raise KeyboardInterrupt from exc
+                    keep = (np.arange(kept, kept + len(ph.t)) % keep_every) == 0
+                    chunk = (ph.t[keep] + t0, ph.x[keep], CO[keep],
+                             np.full(keep.sum(), k0 + k), np.full(keep.sum(), x_st))
+                    step = Step(k0 + k, t0, ph.t_event, ph.status)
+                    ended = None
+                    if ph.status == "impact":
+                        xe = ph.x_event
+                        r = self.model.impact(xe[:n], xe[n:])
+                        step.length = float(self.model.kin.positions(xe[:n], self.model.p)
+                                            [self.model.swing_foot_index, 0])
+                        step.F, step.friction_ratio = r.F, r.friction_ratio
+                        step.liftoff = float(r.dq_extended[-1])
+                        new = (np.concatenate([r.q, r.dq]), t0 + ph.t_event,
+                               x_st + step.length)
+                    else:
+                        new = (ph.x_event, t0 + ph.t_event, x_st)
+                        ended = self._phase_outcome(ph, CO, pt, here, new[1], Tsim, tstep)
+                    with irq.held():
+                        chunks.append(chunk)
+                        step_list.append(step)
+                        kept += len(ph.t)
+                        x, t0, x_st = new
+                        if ended is not None:
+                            outcome = ended
+                        elif bar is not None:
+                            bar.update(1)
+                    if ended is not None:
+                        break
+            except KeyboardInterrupt:
+                outcome = Outcome(StopReason.INTERRUPTED, k0 + len(step_list) + 1, t0)
+            with irq.held(deliver=False):
                 if bar is not None:
-                    bar.update(1)
-                continue
-            t_at = t0 + ph.t_event
+                    bar.close()
+                return self._assemble(chunks, step_list, outcome, x, t0, x_st, start,
+                                      time.perf_counter() - t_wall)
+
+    def _phase_outcome(self, ph, CO, pt, here, t_at, Tsim, tstep):
+        """How a walk ends with a phase that ended without an impact."""
+        n = self.model.dof
+        if ph.status == "fall":
+            role = ("hip" if pt == self.model.hip else
+                    "swing foot" if pt == self.model.swing_foot_index else "")
+            name = self.model.point_names[pt] if pt >= 0 else "a point"
+            return Outcome(StopReason.FALL, here, t_at, self.fall_height, name, role)
+        if ph.status == "timeout":
+            return (Outcome(StopReason.TSIM, here, t_at, Tsim) if t_at >= Tsim - 1e-12 else
+                    Outcome(StopReason.TIMEOUT, here, t_at, tstep))
+        if ph.status == "singular":
             x = ph.x_event
-            t0 = t_at
-            if ph.status == "fall":
-                role = ("hip" if pt == self.model.hip else
-                        "swing foot" if pt == self.model.swing_foot_index else "")
-                name = self.model.point_names[pt] if pt >= 0 else "a point"
-                outcome = Outcome(StopReason.FALL, here, t_at, self.fall_height, name, role)
-            elif ph.status == "timeout":
-                outcome = (Outcome(StopReason.TSIM, here, t_at, Tsim)
-                           if t_at >= Tsim - 1e-12 else
-                           Outcome(StopReason.TIMEOUT, here, t_at, tstep))
-            elif ph.status == "singular":
-                exc = ph.info.get("error") or SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
-                outcome = Outcome(StopReason.SINGULAR, here, t_at, error=exc)
-            else:
-                outcome = Outcome(StopReason.DIVERGED, here, t_at, self.speed_limit)
-            break
-        if bar is not None:
-            bar.close()
-        return self._assemble(chunks, step_list, outcome, x, t0, x_st, start,
-                              time.perf_counter() - t_wall)
+            exc = ph.info.get("error") or SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
+            return Outcome(StopReason.SINGULAR, here, t_at, error=exc)
+        return Outcome(StopReason.DIVERGED, here, t_at, self.speed_limit)
 
     def _check_memory(self, steps, Ts, tstep, Tsim, keep_every):
         """Refuse a walk whose samples could exceed :data:`MEMORY_BUDGET`: at most
