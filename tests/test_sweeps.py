@@ -66,3 +66,37 @@ def test_sweep_chunks_and_keeps_order():
 def test_sweep_rejects_what_is_not_an_executor(bad):
     with pytest.raises(errors.SimulationError, match="executor="):
         resolve_executor(bad)
+
+
+def test_a_pool_never_outnumbers_its_cases_and_a_fork_bomb_is_refused(monkeypatch):
+    """executor=40 for 2 cases starts 2 processes; 10**6 is refused, naming the limit;
+    the default pool has one worker per core this process may use."""
+    from biped_course.sim import sweep as sw
+    with pytest.raises(errors.SimulationError, match=r"executor=1000000: at most \d+ processes"):
+        resolve_executor(10 ** 6)
+    monkeypatch.setattr(sw, "local_cores", lambda: 16)           # 40 is within 4 x 16
+    ex, n, owned = resolve_executor(40, tasks=2)
+    try:
+        assert n == 2 and ex._max_workers == 2 and owned
+    finally:
+        ex.shutdown()
+    monkeypatch.setattr(sw, "local_cores", lambda: 3)
+    ex, n, _ = resolve_executor(None, tasks=100)
+    ex.shutdown()
+    assert n == 3
+    assert resolve_executor(None, tasks=1)[0] is None          # one task: in this process
+    with pytest.raises(errors.SimulationError, match="at most 12 processes"):
+        resolve_executor(13)
+
+
+def test_what_cannot_reach_a_worker_is_named_before_the_pool_runs(walk3_cycle):
+    """A lambda on a process pool, and a factory that is a string: a SimulationError that
+    says what to pass instead, not a pickling traceback or a TypeError from a worker."""
+    x_star, dirs = walk3_cycle
+    with pytest.raises(errors.SimulationError, match="cannot be sent to worker processes"):
+        sweep(lambda a: a, [(1,), (2,), (3,)], executor=2, progress=False)
+    assert sweep(lambda a: a, [(1,), (2,)], executor="serial") == [1, 2]
+    with pytest.raises(errors.SimulationError, match="system_factory = 'walk3'"):
+        poincare.basin("walk3", x_star, dirs, ([0.0], [0.0]), steps=2)
+    with pytest.raises(errors.SimulationError, match="chunksize"):
+        sweep(divmod, [(1, 2)], executor=2, chunksize=0)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ConvergenceError, NoImpactError
+from ..errors import ConvergenceError, NoImpactError, SimulationError
 from .hybrid import jacobian
 
 
@@ -227,6 +227,10 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
         True where the walker returned to x* within ``steps`` steps.
     """
     from .sweep import sweep
+    if not callable(system_factory):
+        raise SimulationError(f"system_factory = {system_factory!r}: give a function of no "
+                              "arguments that builds the system, e.g. "
+                              "gait.system_factory('walk3')")
     d1, d2 = (np.asarray(d, float) for d in directions)
     a1, a2 = (np.asarray(a, float) for a in amplitudes)
     cases = [(system_factory, x_star + u * d1 + v * d2, steps, tol, x_star, phase_kw)

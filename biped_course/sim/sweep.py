@@ -5,7 +5,8 @@ Basins of attraction (:func:`~biped_course.sim.poincare.basin`), the gait search
 simulations.  :func:`sweep` runs such a grid
 
 * in this process (``executor="serial"``),
-* on the local cores (the default: a process pool over ``os.cpu_count()`` workers), or
+* on the local cores (the default: a process pool with a worker per core this process
+  may use, never more workers than cases), or
 * on any :class:`concurrent.futures.Executor` -- including a Dask cluster: pass a
   ``dask.distributed.Client`` (its ``get_executor()`` is used) or that executor.
 
@@ -17,23 +18,38 @@ runs).  Long sweeps show a tqdm progress bar.
 from __future__ import annotations
 
 import os
+import pickle
 from concurrent.futures import Executor, ProcessPoolExecutor
 
 from ..errors import SimulationError
+
+#: the most local worker processes a sweep starts, per core this process may use
+PROCESSES_PER_CORE = 4
+
+
+def local_cores():
+    """The cores this process may run on (its CPU affinity where the OS tells it)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:                       # not on Linux
+        return os.cpu_count() or 1
 
 
 def _run_chunk(fn, chunk):
     return [fn(*args) for args in chunk]
 
 
-def resolve_executor(executor):
+def resolve_executor(executor, tasks=None):
     """Turn an ``executor`` argument into (executor or None, number of workers, owned).
 
     Parameters
     ----------
     executor : None, "serial", int, Executor or dask Client
         None: a process pool over the local cores; "serial" or 1: this process; an
-        int: a process pool of that many workers; an Executor; a Dask client.
+        int: a process pool of that many workers (at most :data:`PROCESSES_PER_CORE`
+        per local core); an Executor; a Dask client.
+    tasks : int, optional
+        How many tasks there are: a pool of its own never has more workers.
 
     Returns
     -------
@@ -44,13 +60,19 @@ def resolve_executor(executor):
     Raises
     ------
     SimulationError
-        For anything else.
+        For a number of processes above the limit, and for anything else.
     """
     if executor == "serial" or executor == 1:
         return None, 1, False
     if executor is None or (isinstance(executor, int) and not isinstance(executor, bool)
                             and executor > 1):
-        n = (os.cpu_count() or 1) if executor is None else executor
+        cores = local_cores()
+        if executor is not None and executor > PROCESSES_PER_CORE * cores:
+            raise SimulationError(f"executor={executor}: at most {PROCESSES_PER_CORE * cores} "
+                                  f"processes on this machine ({PROCESSES_PER_CORE} per "
+                                  f"core, {cores} cores)")
+        n = cores if executor is None else executor
+        n = min(n, tasks) if tasks else n
         if n <= 1:
             return None, 1, False
         import multiprocessing as mp
@@ -91,9 +113,22 @@ def sweep(fn, cases, executor=None, chunksize=None, progress=None, desc="sweep")
     cases = list(cases)
     if len(cases) <= 1 and executor is None:
         return [fn(*c) for c in cases]          # nothing to spread
-    ex, workers, owned = resolve_executor(executor)
+    if chunksize is not None and (isinstance(chunksize, bool) or not isinstance(chunksize, int)
+                                  or chunksize < 1):
+        raise SimulationError(f"chunksize={chunksize!r}: must be a whole number >= 1")
+    ex, workers, owned = resolve_executor(executor, tasks=len(cases))
     if ex is None:
         return [fn(*c) for c in cases]
+    if isinstance(ex, ProcessPoolExecutor) and cases:
+        try:
+            pickle.dumps((fn, cases[0]))
+        except Exception as exc:                # noqa: BLE001  (what pickle raises varies)
+            if owned:
+                ex.shutdown()
+            raise SimulationError(
+                f"{desc}: the function or its arguments cannot be sent to worker processes "
+                f"({type(exc).__name__}: {exc}); define them at module level (for a "
+                "walker, gait.system_factory(name)) or pass executor='serial'") from None
     if chunksize is None:
         chunksize = max(1, -(-len(cases) // (4 * workers)))
     chunks = [cases[i:i + chunksize] for i in range(0, len(cases), chunksize)]
