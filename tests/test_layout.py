@@ -72,7 +72,7 @@ def test_every_module_is_in_a_layer():
 
 #: the modules still over the size limit, with their size when the limit came in; the
 #: rooms issue splits them, and none may grow meanwhile
-OVERSIZE = {"course/exercises.py": 2635, "sim/walker.py": 909}
+OVERSIZE = {"course/exercises.py": 2635}
 MODULE_LINES_MAX = 800
 
 
@@ -192,6 +192,46 @@ def test_register_rejects_an_incomplete_walker():
         gait.register(gait.WalkerSpec(name="x", dof=3, convention="physical",
                                       params="threelink", how="", outputs=walk3.outputs,
                                       zmax=[1] * 4, vmax=[1] * 2))
+
+
+def _spec(**changes):
+    """walk3's spec with some fields changed (a walker a user might register)."""
+    from dataclasses import replace
+    return replace(gait.spec("walk3"), **{"name": "walk3_probe", "default": False, **changes})
+
+
+@pytest.mark.parametrize("changes,culprit", [
+    (dict(name=None), "name = None"),
+    (dict(params="nosuch"), "params = 'nosuch' is no preset"),
+    (dict(params={"l1": "long"}), "params must be"),
+    (dict(outputs="walk3.outputs"), "outputs = 'walk3.outputs' is not a function"),
+    (dict(pose=42), "pose = 42 is not a function"),
+    (dict(design={"step_angle": 0.3, "torso": 0.2, "lead": 0.05, "theta_dot": 1.0,
+                  "nosuch": 1.0}), r"design key\(s\) \['nosuch'\]"),
+    (dict(sliders={"knee": ("knee", 0, 1, 0.1)}), r"sliders key\(s\) \['knee'\]"),
+    (dict(dof=4), "dof = 4"),
+    (dict(convention="newtonian"), "convention"),
+    (dict(impact_rule="touch"), "impact_rule = 'touch'"),
+])
+def test_register_names_what_is_wrong_with_a_walker(changes, culprit):
+    with pytest.raises(errors.WalkerError, match=culprit):
+        gait.register(_spec(**changes))
+    assert "walk3_probe" not in gait.names()
+
+
+@pytest.mark.parametrize("changes,culprit", [
+    (dict(outputs=lambda **d: np.zeros(2)), r"outputs\(\*\*design\) returned a ndarray, not an"),
+    (dict(pose=lambda **d: [0.1, 0.2]), r"pose\(\*\*design\) has shape \(2,\)"),
+])
+def test_a_walker_whose_functions_misbehave_is_refused_by_name_when_built(changes, culprit):
+    """What only running the walker's functions shows is refused at build, naming the
+    walker, not as a raw AttributeError inside the walk."""
+    gait.register(_spec(**changes))
+    try:
+        with pytest.raises(errors.WalkerError, match=f"walker 'walk3_probe': {culprit}"):
+            gait.walk("walk3_probe", 1)
+    finally:
+        gait.unregister("walk3_probe")
 
 
 # ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@ this registry, so a new walker is one new module and one :func:`register` call.
 from __future__ import annotations
 
 import copy
+import inspect
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -132,14 +133,24 @@ class WalkerSpec:
         if unknown:
             raise WalkerError(f"walker {self.name!r} has no design parameter(s) "
                               f"{sorted(unknown)}; it has {sorted(self.design)}")
-        out = self.outputs(**self.output_args(d))
+        args = self.output_args(d)
+        out = self.outputs(**args)
+        if not isinstance(out, OutputFamily):
+            raise WalkerError(f"walker {self.name!r}: outputs(**design) returned a "
+                              f"{type(out).__name__}, not an OutputFamily (e.g. bezier(...))")
         if self.start is not None:
-            q0, dq0 = (np.asarray(v, float) for v in self.start(**self.output_args(d)))
+            start = self.start(**args)
+            if not (isinstance(start, (tuple, list)) and len(start) == 2):
+                raise WalkerError(f"walker {self.name!r}: start(**design) must return "
+                                  "(q0, dq0)")
+            q0, dq0 = (_state(v, self.dof, f"walker {self.name!r}: start's {w}")
+                       for v, w in zip(start, ("q0", "dq0")))
         elif self.pose is not None:
-            q0 = np.asarray(self.pose(**self.output_args(d)), float)
+            q0 = _state(self.pose(**args), self.dof, f"walker {self.name!r}: pose(**design)")
             dq0 = on_constraints(out, q0, d.get("theta_dot", 1.0))
         else:
-            q0, dq0 = np.asarray(self.q0, float), np.asarray(self.dq0, float)
+            q0 = _state(self.q0, self.dof, f"walker {self.name!r}: q0")
+            dq0 = _state(self.dq0, self.dof, f"walker {self.name!r}: dq0")
         return {"name": self.name, "dof": self.dof, "convention": self.convention,
                 "params": copy.deepcopy(self.params), "outputs": out.to_data(),
                 "design": d, "zmax": self.zmax, "vmax": self.vmax, "K": self.K,
@@ -163,11 +174,18 @@ def register(spec):
     Raises
     ------
     WalkerError
-        If ``spec`` is not a :class:`WalkerSpec`, has neither a pose function nor
-        q0 and dq0, or has neither zmax and vmax nor a gain K.
+        Naming the field, if ``spec`` is not a :class:`WalkerSpec`, its name is not a
+        non-empty string, its dof or convention is not a model's, ``params`` is neither
+        a dict of numbers nor a preset's name, ``outputs``, ``pose`` or ``start`` is not
+        callable, a design key (or a slider's) is not an argument of ``outputs``, it
+        has neither a pose function nor q0 and dq0, or neither zmax and vmax nor a
+        gain K.  What only running them shows (outputs that return no
+        :class:`~biped_course.control.outputs.OutputFamily`, a pose of the wrong
+        length) is refused by :meth:`WalkerSpec.gait`, naming the walker.
     """
     if not isinstance(spec, WalkerSpec):
         raise WalkerError(f"register() takes a WalkerSpec, not {type(spec).__name__}")
+    _check_spec(spec)
     if spec.pose is None and spec.start is None and (spec.q0 is None or spec.dq0 is None):
         raise WalkerError(f"walker {spec.name!r} needs a pose function or q0 and dq0 "
                           "(or a start function)")
@@ -175,6 +193,60 @@ def register(spec):
         raise WalkerError(f"walker {spec.name!r} needs zmax and vmax, or a gain K")
     _REGISTRY[spec.name] = spec
     return spec
+
+
+def _state(v, n, what):
+    """A walker's state vector, or a WalkerError naming ``what``."""
+    try:
+        a = np.asarray(v, float)
+    except (TypeError, ValueError):
+        raise WalkerError(f"{what} = {v!r} is not a vector of numbers") from None
+    if a.shape != (n,) or not np.all(np.isfinite(a)):
+        raise WalkerError(f"{what} has shape {a.shape} or non-finite entries: expected "
+                          f"{n} finite numbers (the dof-{n} model's coordinates)")
+    return a
+
+
+def _check_spec(s):
+    """The checks :func:`register` can make without running the walker's functions."""
+    from ..model.checks import check_convention
+    if not isinstance(s.name, str) or not s.name.strip():
+        raise WalkerError(f"WalkerSpec name = {s.name!r}: give the walker a name (a string)")
+    if s.dof not in (3, 5) or isinstance(s.dof, bool):
+        raise WalkerError(f"walker {s.name!r}: dof = {s.dof!r}; walkers are dof 3 or 5 "
+                          "(shape coordinates)")
+    try:
+        check_convention(s.convention)
+    except ValueError as exc:
+        raise WalkerError(f"walker {s.name!r}: {exc}") from None
+    if isinstance(s.params, str):
+        if s.params not in PRESETS:
+            raise WalkerError(f"walker {s.name!r}: params = {s.params!r} is no preset; "
+                              f"choose from {sorted(PRESETS)} or give a dict")
+    elif not (isinstance(s.params, dict) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool)
+            for v in s.params.values())):
+        raise WalkerError(f"walker {s.name!r}: params must be a preset's name or a dict "
+                          "of numbers")
+    for what in ("outputs", "pose", "start"):
+        f = getattr(s, what)
+        if (f is not None or what == "outputs") and not callable(f):
+            raise WalkerError(f"walker {s.name!r}: {what} = {f!r} is not a function")
+    try:
+        sig = inspect.signature(s.outputs)
+    except (TypeError, ValueError):
+        sig = None
+    if sig is not None and not any(p.kind is p.VAR_KEYWORD for p in sig.parameters.values()):
+        takes = set(sig.parameters)
+        for where, keys in (("design", set(s.output_args(s.design))),
+                            ("sliders", set(s.sliders) - {"theta_dot"})):
+            unknown = sorted(keys - takes)
+            if unknown:
+                raise WalkerError(f"walker {s.name!r}: {where} key(s) {unknown} are not "
+                                  f"arguments of outputs(); it takes {sorted(takes)}")
+    if s.impact_rule not in ("crossing", "contact"):
+        raise WalkerError(f"walker {s.name!r}: impact_rule = {s.impact_rule!r}: use "
+                          "'crossing' or 'contact'")
 
 
 def unregister(name):
