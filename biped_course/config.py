@@ -33,7 +33,20 @@ VARIABLES = {"fast": "BIPED_COURSE_FAST", "cache": "BIPED_COURSE_CACHE",
 
 @dataclass
 class Settings:
-    """The package's settings (the table in :mod:`biped_course.config`)."""
+    """The package's settings (the table in :mod:`biped_course.config`).
+
+    Parameters
+    ----------
+    fast : bool
+        Notebooks shorten horizons (``BIPED_COURSE_FAST=1``).
+    cache : str
+        The disk cache's root; empty for ``~/.cache/biped_course``.
+    kernel : {"auto", "wait", "python"}
+        How walks get the compiled kernel.
+    no_aot, no_numba, no_shipped : bool
+        Ignore the kernel compiled at install; run the kernel as plain Python; derive
+        every model instead of copying a shipped one.
+    """
 
     fast: bool = False
     cache: str = ""
@@ -98,6 +111,11 @@ class Settings:
         ----------
         **changes
             Attribute -> value.
+
+        Yields
+        ------
+        Settings
+            This object, changed until the block ends.
 
         Raises
         ------

@@ -840,7 +840,8 @@ CASES = {
              _torque_limit("rabbit5", 10, 0.25)[2])}),
     # chapter 10
     "check_ground_reaction_function": (
-        lambda: ex.check_ground_reaction_function(_ground_reaction, states=_reaction_states()),
+        lambda: (ex.check_ground_reaction_function(_ground_reaction)
+                 and ex.check_ground_reaction_function(_ground_reaction, cases=_reaction_states())),
         {"weight_forgotten": lambda: ex.check_ground_reaction_function(
             lambda *a: _ground_reaction(*a, weight=False)),
          "sign": lambda: ex.check_ground_reaction_function(

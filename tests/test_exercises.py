@@ -1,10 +1,50 @@
 """Every check accepts the right answer and explains a wrong one (the solutions
-notebooks run the right answers through nbmake too)."""
+notebooks run the right answers through nbmake too).
+
+The hidden cases and the reference answers live in the hidden tests of the
+instructor's sources, not in the package: :func:`_hidden` compiles the functions a
+source's hidden tests define (``_hidden_impact_cases``, ``_compass_reference``, ...) so
+that these tests use the very cases and references the grader does."""
+import ast
+import functools
+import json
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+import biped_course as bc
 from biped_course.course import exercises as ex
 from biped_course.control import lqr
+
+ROOT = Path(__file__).resolve().parent.parent
+SOLUTIONS = ROOT / "notebooks" / "solutions"
+
+
+def _hidden_part(source):
+    """The text between ``### BEGIN HIDDEN TESTS`` and ``### END HIDDEN TESTS``, or None."""
+    if "### BEGIN HIDDEN TESTS" not in source:
+        return None
+    return source.split("### BEGIN HIDDEN TESTS", 1)[1].split("### END HIDDEN TESTS", 1)[0]
+
+
+@functools.cache
+def _hidden(notebook, name):
+    """A function the hidden tests of a solution source define, compiled here.
+
+    Every function of that test cell's hidden part is compiled together (one may call
+    another), with ``np`` and ``bc`` as the notebooks import them."""
+    nb = json.loads((SOLUTIONS / notebook).read_text(encoding="utf-8"))
+    for cell in nb["cells"]:
+        hidden = _hidden_part("".join(cell["source"]))
+        if hidden is None:
+            continue
+        defs = [n for n in ast.parse(hidden).body if isinstance(n, ast.FunctionDef)]
+        if name in {d.name for d in defs}:
+            ns = {"np": np, "bc": bc}
+            exec(compile(ast.Module(defs, []), f"{notebook} (hidden tests)", "exec"), ns)
+            return ns[name]
+    raise AssertionError(f"the hidden tests of {notebook} define no {name}")
 
 
 @pytest.mark.parametrize("call", [
@@ -138,7 +178,7 @@ def test_chapter_10_ground_reaction_function(capsys):
     m, q, dq, u = ex.reaction_case()
     rng = np.random.default_rng(3)
     more = [(m, q + rng.uniform(-0.2, 0.2, 5), rng.uniform(-1, 1, 5), rng.uniform(-5, 5, 5))]
-    assert ex.check_ground_reaction_function(_reaction_momentum, states=more)
+    assert ex.check_ground_reaction_function(_reaction_momentum, cases=more)
     capsys.readouterr()
     W = lambda mod: np.array([0.0, mod.total_mass * mod.params["g"]])     # noqa: E731
     wrong = [
@@ -166,8 +206,12 @@ def _contact_ok(f, mu):
 
 def test_chapter_10_contact_verdict(capsys):
     assert ex.check_contact_verdict(_contact_ok)
+    reference = _hidden("10_feasibility.ipynb", "_contact_ok_reference")   # the grader's
     for desc, f, mu, verdict in ex.contact_cases():
-        assert ex.contact_ok_reference(f, mu) is verdict, desc
+        assert reference(f, mu) is verdict, desc
+        assert _contact_ok(f, mu) is verdict, desc
+    assert ex.check_contact_verdict(_contact_ok,
+                                    cases=_hidden("10_feasibility.ipynb", "_hidden_contact_cases")())
     capsys.readouterr()
     ratio_only = lambda f, mu: bool(np.all(np.abs(f["F"][:, 0] / f["F"][:, 1]) <= mu)    # noqa
                                     and np.all(np.abs(f["impulses"][:, 0] / f["impulses"][:, 1])
@@ -262,8 +306,27 @@ def test_chapter_9_torque_limit(capsys):
 
 
 # -- chapter 2: the compass gait's D and G, the Christoffel C ------------------------------
+def _compass_reference(q, dq, p):
+    """The compass gait's D, C, G: the grader's reference, from 2.2's hidden tests."""
+    return _hidden("02_lagrange.ipynb", "_compass_reference")(q, dq, p)
+
+
+def _christoffel_reference(D_fun, q, dq, eps=1e-6):
+    """Christoffel C of a numeric mass matrix by central differences (the right answer)."""
+    q, dq = np.asarray(q, float), np.asarray(dq, float)
+    n = len(q)
+    dD = np.empty((n, n, n))                   # dD[i] = dD/dq_i
+    for i in range(n):
+        e = np.zeros(n)
+        e[i] = eps
+        dD[i] = (np.asarray(D_fun(q + e)) - np.asarray(D_fun(q - e))) / (2 * eps)
+    # C_kj = sum_i (dD_kj/dq_i + dD_ki/dq_j - dD_ij/dq_k) dq_i / 2
+    return 0.5 * (np.einsum("ikj,i->kj", dD, dq) + np.einsum("jki,i->kj", dD, dq)
+                  - np.einsum("kij,i->kj", dD, dq))
+
+
 def _compass_right(q, p):
-    D, _, G = ex.compass_reference(q, (0.0, 0.0), p)
+    D, _, G = _compass_reference(q, (0.0, 0.0), p)
     return D, G
 
 
@@ -305,10 +368,28 @@ def test_compass_reference_is_the_package_compass_gait():
     from biped_course.sim.compass import compass_gait
     p = {"m": 3.0, "m_H": 8.0, "a": 0.55, "b": 0.4, "g": 9.81}
     x = np.array([0.3, -0.2, 0.5, -1.0])
-    D, C, G = ex.compass_reference(x[:2], x[2:], p)
+    D, C, G = _compass_reference(x[:2], x[2:], p)
     assert np.allclose(np.linalg.solve(D, -C @ x[2:] - G), compass_gait(**p).flow(0.0, x)[2:])
-    Dq = lambda q: ex.compass_reference(q, (0, 0), p)[0]
-    assert np.allclose(ex._christoffel_reference(Dq, x[:2], x[2:]), C, atol=1e-8)
+    Dq = lambda q: _compass_reference(q, (0, 0), p)[0]
+    assert np.allclose(_christoffel_reference(Dq, x[:2], x[2:]), C, atol=1e-8)
+
+
+def test_the_compass_check_derives_D_and_G_itself():
+    """The visible check's D and G come from the package's two-link DH chain carrying the
+    compass's point masses (its own Lagrangian), not from a closed form: they agree with
+    the grader's closed form, and the chain's C with its C, at random parameters."""
+    from biped_course.course.exercises import ch02
+    rng = np.random.default_rng(5)
+    T = ch02._COMPASS_T
+    for _ in range(5):
+        p = {"m": rng.uniform(1, 8), "m_H": rng.uniform(2, 15), "a": rng.uniform(0.2, 0.7),
+             "b": rng.uniform(0.2, 0.7), "g": 9.81}
+        q, dq = rng.uniform(-0.6, 0.6, 2), rng.normal(size=2)
+        chain, qr = ch02._compass_chain(p), ch02._compass_rel(q)
+        D, C, G = _compass_reference(q, dq, p)
+        assert np.allclose(T.T @ chain.D(qr) @ T, D, rtol=1e-12, atol=1e-12)
+        assert np.allclose(T.T @ chain.G(qr), G, rtol=1e-12, atol=1e-12)
+        assert np.allclose(T.T @ chain.C(qr, T @ dq) @ T, C, rtol=1e-10, atol=1e-12)
 
 
 def _fd(h=1e-6, central=True):
@@ -324,19 +405,21 @@ def _fd(h=1e-6, central=True):
 
 
 def test_christoffel_check_accepts_the_right_C_on_dof_3_and_dof_5():
-    import biped_course as bc
-    right = lambda D, q, dq: ex._christoffel_reference(D, q, dq)
+    right = lambda D, q, dq: _christoffel_reference(D, q, dq)
     assert ex.check_christoffel(right)
-    assert ex.check_christoffel(right, model=bc.numeric_model(5, bc.preset("rabbit")["params"]))
+    m5 = bc.numeric_model(5, bc.preset("rabbit")["params"])
+    rng = np.random.default_rng(20)
+    assert ex.check_christoffel(right, cases=[(m5, rng.uniform(-np.pi, np.pi, 5), rng.normal(size=5))
+                                              for _ in range(3)])
 
 
 @pytest.mark.parametrize("wrong, hint", [
-    (lambda D, q, dq: ex._christoffel_reference(D, q, dq).T, "transposed"),
+    (lambda D, q, dq: _christoffel_reference(D, q, dq).T, "transposed"),
     (lambda D, q, dq: (D(q + 1e-6 * dq) - D(q - 1e-6 * dq)) / 4e-6, "Ddot/2"),
     (lambda D, q, dq: (np.einsum("ikj,i->kj", _fd()(D, q), dq)
                        - 0.5 * np.einsum("kij,i->kj", _fd()(D, q), dq)), "not the Christoffel"),
-    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-3) * (1 + 1e-4), "not accurate"),
-    (lambda D, q, dq: ex._christoffel_reference(D, q, dq, eps=1e-12), "not accurate"),
+    (lambda D, q, dq: _christoffel_reference(D, q, dq, eps=1e-3) * (1 + 1e-4), "not accurate"),
+    (lambda D, q, dq: _christoffel_reference(D, q, dq, eps=1e-12), "not accurate"),
     (lambda D, q, dq: np.zeros((3, 3)), "C_kj = sum_i"),
     (lambda D, q, dq: None, "shape"),
 ])
@@ -429,7 +512,8 @@ def test_chapter_4_checks(capsys):
     assert "simplify" in capsys.readouterr().out.splitlines()[-1]
     assert not ex.check_relative_degree_fn(lambda *a: _rd(*a, start=0))
     assert "off by -1" in capsys.readouterr().out.splitlines()[-1]
-    assert ex.check_io_law(_law) and ex.check_io_law(_law, ex.io_cases("hidden"))
+    assert ex.check_io_law(_law)
+    assert ex.check_io_law(_law, _hidden("04_lie_derivatives.ipynb", "_hidden_io_cases")())
     assert not ex.check_io_law(lambda *a: _law(*a, curvature=False))
     assert "curvature" in capsys.readouterr().out.splitlines()[-1]
     assert not ex.check_io_law(lambda *a: _law(*a, sign=+1))
@@ -451,7 +535,8 @@ def _impact(model, q, dq, sign=-1, relabel=True):
 def test_chapter_3_checks(capsys):
     """Chapter 3: the right impact map and step range pass (the map also on the hidden
     cases); the usual slips are named."""
-    assert ex.check_impact_map(_impact) and ex.check_impact_map(_impact, ex.impact_cases("hidden"))
+    assert ex.check_impact_map(_impact)
+    assert ex.check_impact_map(_impact, _hidden("03_impact.ipynb", "_hidden_impact_cases")())
     assert not ex.check_impact_map(lambda *a: _impact(*a, sign=+1))
     assert "sign" in capsys.readouterr().out.splitlines()[-1]
     assert not ex.check_impact_map(lambda *a: _impact(*a, relabel=False))
@@ -497,7 +582,8 @@ def test_chapter_7_fd_stability_check(capsys):
     P - x, a wrong verdict and an unimplemented stub are named."""
     from biped_course.sim.hybrid import jacobian
     assert ex.check_fd_stability(_fd_stability)
-    assert ex.check_fd_stability(_fd_stability, hidden=True)
+    assert ex.check_fd_stability(
+        _fd_stability, cases=_hidden("07_poincare.ipynb", "_hidden_stability_cases")())
     capsys.readouterr()
 
     def real_part(P, x):
@@ -523,7 +609,8 @@ def test_chapter_7_fd_stability_check(capsys):
 def test_chapter_7_newton_check(capsys):
     """7.2: Newton passes; plain iteration, the missing -1, the start returned are named."""
     assert ex.check_newton_fixed_point(_newton)
-    assert ex.check_newton_fixed_point(_newton, hidden=True)
+    assert ex.check_newton_fixed_point(
+        _newton, cases=_hidden("07_poincare.ipynb", "_hidden_newton_cases")())
     capsys.readouterr()
 
     def iterate(P, w0):
@@ -538,7 +625,7 @@ def test_chapter_7_newton_check(capsys):
     assert not ex.check_newton_fixed_point(lambda P, w0: w0)
     assert "returned the start" in capsys.readouterr().out
     # plain iteration cannot find the unstable fixed point of the hidden map
-    name, P, w0, w_star = ex.newton_cases(hidden=True)[-1]
+    name, P, w0, w_star = _hidden("07_poincare.ipynb", "_hidden_newton_cases")()[-1]
     assert abs(_newton(P, w0) - w_star) < 1e-10
 
 
@@ -579,7 +666,7 @@ def _bezier(alpha, s, factor=True):
 def test_chapter_8_bezier_check(capsys):
     """8.1: the right polynomial passes; missing binomials, factor M and s <-> 1 - s are named."""
     assert ex.check_bezier(_bezier)
-    assert ex.check_bezier(_bezier, hidden=True)
+    assert ex.check_bezier(_bezier, cases=_hidden("08_zero_dynamics.ipynb", "_hidden_bezier_cases")())
     capsys.readouterr()
     assert not ex.check_bezier(lambda a, s: _bezier(a, s, factor=False))
     assert "factor M" in capsys.readouterr().out
@@ -605,7 +692,8 @@ def _dz(model, out, row=None):
 def test_chapter_8_delta_zero_check(capsys):
     """8.2: sigma from the last row passes (also for RABBIT); unsquared, inverted, row 0 named."""
     assert ex.check_delta_zero_fn(_dz)
-    assert ex.check_delta_zero_fn(_dz, hidden=True)
+    assert ex.check_delta_zero_fn(
+        _dz, cases=_hidden("08_zero_dynamics.ipynb", "_hidden_delta_zero_cases")())
     capsys.readouterr()
     assert not ex.check_delta_zero_fn(lambda m, o: np.sqrt(_dz(m, o)))
     assert "square it" in capsys.readouterr().out
@@ -712,3 +800,59 @@ def test_torso_speed_check_tells_the_way_to_lean(capsys):
     assert "degrees" in capsys.readouterr().out
     assert not ex.check_torso_speed("lean")
     assert "number" in capsys.readouterr().out
+
+
+# -- no answer and no hidden case ships with the package or in a student notebook ----------
+#: the reference answers and hidden-case builders that moved into the solution sources'
+#: hidden tests, and text only the hidden cases contain (their seeds and labels)
+MOVED = ("compass_reference", "contact_ok_reference", "_hidden_impact_cases",
+         "_hidden_io_cases", "_hidden_stability_cases", "_hidden_newton_cases",
+         "_hidden_bezier_cases", "_hidden_delta_zero_cases", "_hidden_contact_cases",
+         "default_rng(2026)", "Henon map a=0.35", "a=1.4, b=0.3 (chaotic)", "2.5 * w - 1.5",
+         "default_rng(81)", "default_rng(1020)", "walk3_hzd (0.28, 0.35, 0.0)")
+#: what went altogether: the answers no check needs (the tests keep their own) and the
+#: old ways of asking for the hidden cases
+REMOVED = ("_christoffel_reference", "_rk4_reference", "hidden=True", 'which="hidden"',
+           'impact_cases("hidden")', 'io_cases("hidden")')
+
+
+def _exercise_modules():
+    import importlib
+    import pkgutil
+    yield ex
+    for info in pkgutil.iter_modules(ex.__path__, prefix=ex.__name__ + "."):
+        yield importlib.import_module(info.name)
+
+
+def test_no_exercise_module_defines_an_answer_or_a_hidden_case():
+    import inspect
+    modules = list(_exercise_modules())
+    assert len(modules) >= 12                              # the package, ch01-ch11, feedback
+    for mod in modules:
+        names = set(vars(mod))
+        assert not names & {"compass_reference", "contact_ok_reference",
+                            "_christoffel_reference", "_rk4_reference"}, mod.__name__
+        assert not [n for n in names if "hidden" in n.lower()], mod.__name__
+        for name, obj in vars(mod).items():
+            if inspect.isfunction(obj):                # one convention: cases=, never these
+                params = inspect.signature(obj).parameters
+                assert "hidden" not in params and "which" not in params, f"{mod.__name__}.{name}"
+
+
+def test_the_hidden_cases_live_in_the_solution_sources_only():
+    """The moved references and cases are in the sources' hidden tests; neither they nor
+    the removed ones are in any file of the package or any released student notebook."""
+    sources = sorted(SOLUTIONS.glob("[0-9][0-9]_*.ipynb"))
+    hidden_text = "\n".join(
+        h for src in sources for c in json.loads(src.read_text(encoding="utf-8"))["cells"]
+        if (h := _hidden_part("".join(c["source"]))) is not None)
+    for marker in MOVED:
+        assert marker in hidden_text, f"{marker!r} is in no hidden test (stale marker?)"
+    package = ROOT / "biped_course"
+    shipped = [p for p in package.rglob("*") if p.is_file() and "__pycache__" not in p.parts]
+    students = sorted((ROOT / "notebooks").glob("[0-9][0-9]_*.ipynb"))
+    assert len(students) >= 11 and any(p.name == "feedback.py" for p in shipped)
+    for path in shipped + students:
+        text = path.read_bytes().decode("utf-8", errors="replace")
+        found = [m for m in MOVED + REMOVED if m in text]
+        assert not found, f"{path.relative_to(ROOT)} holds hidden material: {found}"

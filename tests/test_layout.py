@@ -70,9 +70,9 @@ def test_every_module_is_in_a_layer():
         layer(mod)              # a KeyError names a module outside every layer
 
 
-#: the modules still over the size limit, with their size when the limit came in; the
-#: rooms issue splits them, and none may grow meanwhile
-OVERSIZE = {"course/exercises.py": 2635}
+#: modules allowed over the size limit, with their size then (none now: a module that
+#: must grow past it is split, or listed here with a reason and may only shrink)
+OVERSIZE = {}
 MODULE_LINES_MAX = 800
 
 

@@ -219,7 +219,15 @@ def read_verified(path):
 
 
 def stale(path, why):
-    """Warn, once per call, that a cache file failed its check and is rewritten."""
+    """Warn that a cache file failed its check and is being rewritten.
+
+    Parameters
+    ----------
+    path : path
+        The file, named in the warning's text.
+    why : str
+        What was wrong with it.
+    """
     warnings.warn(f"cache file {path} failed its check ({why}); regenerating it",
                   CacheWarning, stacklevel=2)
 

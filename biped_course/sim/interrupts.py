@@ -59,6 +59,11 @@ class Interrupts:
             :class:`KeyboardInterrupt` there); False keeps it noted in :attr:`seen`,
             with the handler run but what it raises swallowed (the command line's
             SIGTERM handler still records the signal).
+
+        Yields
+        ------
+        Interrupts
+            This object.
         """
         self._holding = True
         try:

@@ -66,7 +66,13 @@ def mode():
 
 
 def kernel_code():
-    """The hash of the kernel template, which names its cache entries."""
+    """The hash of the kernel template, which names its cache entries.
+
+    Returns
+    -------
+    str
+        :func:`~biped_course.sim.aot.template_hash` of the template's text.
+    """
     return aot.template_hash(TEMPLATE.read_text())
 
 

@@ -225,6 +225,12 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
     -------
     ndarray of bool, shape (len(a1), len(a2))
         True where the walker returned to x* within ``steps`` steps.
+
+    Raises
+    ------
+    SimulationError
+        For a ``system_factory`` that is not callable, and as
+        :func:`~biped_course.sim.sweep.sweep` does.
     """
     from .sweep import sweep
     if not callable(system_factory):

@@ -28,7 +28,13 @@ PROCESSES_PER_CORE = 4
 
 
 def local_cores():
-    """The cores this process may run on (its CPU affinity where the OS tells it)."""
+    """The cores this process may run on (its CPU affinity where the OS tells it).
+
+    Returns
+    -------
+    int
+        At least 1.
+    """
     try:
         return len(os.sched_getaffinity(0)) or 1
     except AttributeError:                       # not on Linux
@@ -109,6 +115,12 @@ def sweep(fn, cases, executor=None, chunksize=None, progress=None, desc="sweep")
     -------
     list
         ``fn(*case)`` for every case, in order.
+
+    Raises
+    ------
+    SimulationError
+        For a bad ``executor`` or ``chunksize``, and when ``fn`` or a case cannot be
+        pickled for a process pool.
     """
     cases = list(cases)
     if len(cases) <= 1 and executor is None:
