@@ -438,7 +438,9 @@ def test_cli_design_reproduces_printed_K_with_z3max_half():
 def test_cli_design_bad_flags(args, names):
     out = run_cli("design", *args, "--json")
     assert out.returncode == 2
-    assert out.stdout == ""
+    err = json.loads(out.stdout)                  # under --json the error is JSON too
+    assert set(err) == {"error", "status"} and err["status"] == 2
+    assert all(word in err["error"] for word in names), err
     assert len(out.stderr.strip().splitlines()) == 1, out.stderr
     msg = out.stderr.strip()
     assert "error:" in msg

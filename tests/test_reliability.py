@@ -535,3 +535,39 @@ def test_a_walk_of_no_time_has_no_speed_and_no_warning(recwarn):
     assert res.n_steps == 1 and res.step_times[0] == 0.0
     assert np.isnan(res.speed)
     assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+@pytest.mark.parametrize("kw,culprit", [(dict(atol=1e-300), "atol = 1e-300"),
+                                        (dict(rtol=1e-18), "rtol = 1e-18")])
+def test_tolerances_finer_than_float64_are_refused(w3, kw, culprit):
+    """atol = 1e-300 made RK45 crawl, then end as 'took longer than tstep = 2 s' at
+    t = 0.086 s: refused up front now, naming the tolerance."""
+    with pytest.raises(errors.SimulationError, match=culprit):
+        w3.walk(2, w3.gait["q0"], w3.gait["dq0"], method="RK45", **kw)
+
+
+def test_a_guard_that_chatters_is_a_stall_not_a_timeout(w3):
+    """Guard crossings rejected without end (here: a dead zone the foot never leaves,
+    with the guard flipping sign every few ms) end the phase as STALLED, saying why."""
+    from biped_course.sim.hybrid import HybridSystem
+    hs = HybridSystem(lambda t, x: np.array([1.0, 0.0]), lambda t, x: np.cos(200 * x[0]),
+                      lambda x: x, accept=lambda t, x: False, t_max=100.0)
+    ph = hs.phase([0.0, 0.0], method="RK45")
+    assert ph.status == "stalled" and "crossed zero 1000 times" in ph.info["why"]
+    assert ph.t_event < 100.0
+
+
+@pytest.mark.parametrize("method", ["rk4", "RK45", "LSODA"])
+def test_thesis3_walks_alike_under_every_integrator(method):
+    """The thesis's contact rule (2.75): its printed initial state has the swing foot
+    under the ground (erratum 5), an impact at t = 0; the solve_ivp path applies the
+    rule too now (it used to call that a fall at step 1), so every method walks.  Its
+    later impacts happen as the foot, under the ground, leaves the dead zone (erratum 9):
+    RK4 places those at the end of its 1 ms step, solve_ivp where they happen, and as
+    this walk is not a stable gait the difference grows (28 ms by step 16); the first
+    eleven steps agree to 2 ms."""
+    res = gait.walk("thesis3", 16, method=method)
+    ref = gait.walk("thesis3", 16)
+    assert res.n_steps == ref.n_steps == 16, res.stop_reason
+    assert res.step_times[0] == 0.0
+    np.testing.assert_allclose(res.step_times[:11], ref.step_times[:11], rtol=0, atol=2e-3)

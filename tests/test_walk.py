@@ -10,7 +10,7 @@ import biped_course as bc
 from biped_course import gait
 from biped_course.sim import compass, poincare
 from biped_course.sim.hybrid import HybridSystem
-from biped_course.sim.walker import rk4_amplification, rk4_max_step
+from biped_course.sim.hybrid import rk4_amplification, rk4_max_step
 
 
 # ---------------------------------------------------------------------------

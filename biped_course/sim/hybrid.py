@@ -107,6 +107,45 @@ class Phase:
     info: dict = field(default_factory=dict)
 
 
+def rk4_amplification(z):
+    """|R(z)| of the RK4 stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
+
+    Parameters
+    ----------
+    z : complex or array_like
+        lambda h: an eigenvalue times the step.
+
+    Returns
+    -------
+    float or ndarray
+        |R(z)|; RK4 is stable for that mode when it is at most 1.
+    """
+    return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
+
+
+def rk4_max_step(lam):
+    """The largest h with |R(lam h)| <= 1 for a stable eigenvalue lam (Re < 0).
+
+    Parameters
+    ----------
+    lam : complex
+        Eigenvalue of the linearized flow [1/s].
+
+    Returns
+    -------
+    float
+        The largest stable RK4 step [s], found by bisection.
+    """
+    lo, hi = 0.0, 10.0 / max(abs(lam), 1e-300)
+    for _ in range(60):
+        mid = (lo + hi) / 2
+        if rk4_amplification(lam * mid) <= 1:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
 def rk4_step(f, t, x, dt, k1=None):
     """One classical Runge-Kutta step of dx/dt = f(t, x).
 
@@ -342,14 +381,21 @@ class HybridSystem:
             def check_event(tt, xx):
                 return 0.0 if self.check(tt, xx) else 1.0
             check_event.terminal, check_event.direction = True, -1
-        status, xe, te = "timeout", None, None
-        for _ in range(1000):
+        status, xe, te, why = "timeout", None, None, ""
+        for rejected in range(1001):
+            if rejected == 1000:               # no progress: say so, not "too long"
+                status, why = "stalled", (
+                    f"the guard crossed zero {rejected} times inside the dead zone by "
+                    f"t = {te:.4g} s ({method}, rtol = {rtol:g}, atol = {atol:g})")
+                break
             events = [event] + ([check_event] if check_event else [])
             sol = solve_ivp(f, (t, t_end), x, method=method, rtol=rtol, atol=atol,
                             events=events, dense_output=True, max_step=self.max_step)
             segments.append(sol)
             if not sol.success:
-                status, te, xe = "diverged", sol.t[-1], sol.y[:, -1]
+                te, xe = sol.t[-1], sol.y[:, -1]
+                status = (self.check(te, xe) if self.check is not None else None) or "stalled"
+                why = f"{method} failed at t = {te:.4g} s: {sol.message}"
                 break
             if sol.status == 1 and len(sol.t_events[0]):
                 te, xe = sol.t_events[0][0], sol.y_events[0][0]
@@ -377,7 +423,8 @@ class HybridSystem:
         for k in np.flatnonzero(np.isnan(xs[:, 0])):
             seg = min(segments, key=lambda sg: min(abs(grid[k] - sg.t[0]), abs(grid[k] - sg.t[-1])))
             xs[k] = seg.sol(grid[k])
-        return Phase(grid, xs, status, float(te), np.asarray(xe, float))
+        return Phase(grid, xs, status, float(te), np.asarray(xe, float),
+                     {"why": why} if why else {})
 
     # -- many phases ---------------------------------------------------------
     def simulate(self, x0, n_impacts, t0=0.0, **kw):

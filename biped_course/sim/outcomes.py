@@ -21,6 +21,7 @@ class StopReason(enum.Enum):
     DIVERGED = "diverged"              #: the state became non-finite
     STEP_TOO_LARGE = "step_too_large"  #: the RK4 step Ts is unstable or inaccurate
     INTERRUPTED = "interrupted"        #: stopped by the user (Ctrl-C, the dashboard's Stop)
+    STALLED = "stalled"                #: the integrator made no progress (its reason kept)
 
 
 @dataclass(frozen=True)
@@ -46,7 +47,7 @@ class Outcome:
         of the stance foot) or "" (another point hit the ground).
     error : Exception
         SINGULAR and STEP_TOO_LARGE: the error with its numbers (state, condition
-        number, largest safe step).
+        number, largest safe step); STALLED: what the integrator said.
     """
 
     reason: StopReason

@@ -20,50 +20,12 @@ import numpy as np
 from ..control.controller import Controller
 from ..errors import IntegratorStepError, SimulationError, SingularDecouplingError
 from ..model.numeric import as_state
-from .hybrid import HybridSystem, Phase, check_method, jacobian, rk4_step
+from .hybrid import (HybridSystem, Phase, check_method, jacobian, rk4_amplification,
+                     rk4_max_step, rk4_step)
 from .interrupts import Interrupts
 from .kernel import STATUS, kernel, model_arrays, ready_kernel
 from .outcomes import Outcome, StopReason
 from .results import Step, WalkResult
-
-
-def rk4_amplification(z):
-    """|R(z)| of the RK4 stability function R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24.
-
-    Parameters
-    ----------
-    z : complex or array_like
-        lambda h: an eigenvalue times the step.
-
-    Returns
-    -------
-    float or ndarray
-        |R(z)|; RK4 is stable for that mode when it is at most 1.
-    """
-    return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
-
-
-def rk4_max_step(lam):
-    """The largest h with |R(lam h)| <= 1 for a stable eigenvalue lam (Re < 0).
-
-    Parameters
-    ----------
-    lam : complex
-        Eigenvalue of the linearized flow [1/s].
-
-    Returns
-    -------
-    float
-        The largest stable RK4 step [s], found by bisection.
-    """
-    lo, hi = 0.0, 10.0 / max(abs(lam), 1e-300)
-    for _ in range(60):
-        mid = (lo + hi) / 2
-        if rk4_amplification(lam * mid) <= 1:
-            lo = mid
-        else:
-            hi = mid
-    return lo
 
 
 #: largest local error of one RK4 step that a walk accepts, estimated by step doubling
@@ -109,6 +71,21 @@ def _positive(v, name, allow_inf=False):
     if not (f > 0 and (allow_inf or math.isfinite(f))):
         raise SimulationError(f"{name} = {v!r}: must be a positive, finite number")
     return f
+
+
+#: the smallest tolerances a walk takes: scipy's own floor for rtol (100 eps), and for
+#: atol a hundredth of float64's resolution of a state of order one (below it the
+#: solver's steps shrink towards nothing and a phase never ends)
+RTOL_MIN, ATOL_MIN = 100 * np.finfo(float).eps, 1e-14
+
+
+def _tolerance(v, name, smallest):
+    """A solver tolerance: a positive number no smaller than ``smallest``."""
+    v = _positive(v, name)
+    if v < smallest:
+        raise SimulationError(f"{name} = {v:g}: below {smallest:.2g} the tolerance is finer "
+                              "than float64 resolves for these states; use a larger one")
+    return v
 
 
 def _count(v, name):
@@ -413,33 +390,26 @@ class Walker:
         SimulationError
             For an unknown method.
         """
-        x0 = np.asarray(x0, float)
-        m = self.outputs.m
-        sw, hip = self.model.swing_foot_index, self.model.hip
-        if check_method(method).lower() == "rk4" and self.engine is not None:
-            N = int(np.ceil(tstep / Ts)) + 3
-            T = np.empty(N)
-            X = np.empty((N, len(x0)))
-            CO = np.empty((N, 4 * m + 1))
-            k, st, te, xe, pt = self.engine.rk4_phase(
-                x0, Ts, tstep, *self._args(), sw, hip, self.x_dead, self.fall_height,
-                self.ground_tol, self.impact_rule == "contact", self.speed_limit, T, X, CO)
-            return Phase(T[:k].copy(), X[:k].copy(), STATUS[int(st)], float(te),
-                         np.asarray(xe)), CO[:k].copy(), int(pt)
-        try:
-            ph = HybridSystem.phase(self.hybrid_system(), x0, 0.0, method=method, Ts=Ts,
-                                    rtol=rtol, atol=atol, t_max=tstep)
-        except SingularDecouplingError as exc:     # where it happened, not where it began
-            ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0),
-                       np.r_[exc.q, exc.dq], {"error": exc})
-        pt = self._fall_point(ph.x_event) if ph.status == "fall" else -1
+        ph = self.hybrid_system().phase(x0, 0.0, method=method, Ts=Ts, rtol=rtol, atol=atol,
+                                        t_max=tstep)
         CO = ph.info.get("out")
-        return ph, (CO if CO is not None and len(CO) == len(ph.t) else
-                    self._controller_samples(ph.x)), pt
+        if CO is None or len(CO) != len(ph.t):
+            CO = self._controller_samples(ph.x)
+        return ph, CO, ph.info.get("fell_point", -1)
 
-    def _fall_point(self, x):
-        """-1 when standing, else the index of the point that fell (the kernel's
-        rule, run compiled or as plain Python)."""
+    def fall_point(self, x):
+        """-1 when standing, else the index of the point that fell (the kernel's rule).
+
+        Parameters
+        ----------
+        x : ndarray, shape (2n,)
+            The state [q; dq].
+
+        Returns
+        -------
+        int
+            The index of the point (p_0..p_n) that touched the ground, or -1.
+        """
         P = self.model.kin.positions(x[:self.model.dof], self.model.p)
         args = (P, self.model.swing_foot_index, self.model.hip, self.fall_height,
                 self.ground_tol, self.x_dead)
@@ -457,9 +427,11 @@ class Walker:
         Returns
         -------
         WalkerSystem
-            The walker as a hybrid system.
+            The walker as a hybrid system (one per walker, made on first use).
         """
-        return WalkerSystem(self)
+        if getattr(self, "_system", None) is None:
+            self._system = WalkerSystem(self)
+        return self._system
 
     def reset(self, x):
         """Impact map and relabelling (2.66)-(2.72) on x = [q; dq].
@@ -531,7 +503,7 @@ class Walker:
         Ts = _positive(Ts, "Ts (the sampling period)")
         tstep = _positive(tstep, "tstep (the longest step time)")
         Tsim = np.inf if Tsim is None else _positive(Tsim, "Tsim (the simulated time)")
-        rtol, atol = _positive(rtol, "rtol"), _positive(atol, "atol")
+        rtol, atol = _tolerance(rtol, "rtol", RTOL_MIN), _tolerance(atol, "atol", ATOL_MIN)
         check_method(method)
         self._check_memory(steps, Ts, tstep, Tsim, keep_every)
         self._checked = False                 # the kernel may have finished compiling
@@ -635,6 +607,9 @@ class Walker:
             x = ph.x_event
             exc = ph.info.get("error") or SingularDecouplingError(x[:n], x[n:], CO[-1, -1], t_at)
             return Outcome(StopReason.SINGULAR, here, t_at, error=exc)
+        if ph.status == "stalled":
+            return Outcome(StopReason.STALLED, here, t_at,
+                           error=SimulationError(ph.info.get("why", "the integrator stalled")))
         return Outcome(StopReason.DIVERGED, here, t_at, self.speed_limit)
 
     def _check_memory(self, steps, Ts, tstep, Tsim, keep_every):
@@ -678,7 +653,8 @@ class Walker:
 class WalkerSystem(HybridSystem):
     """A :class:`Walker` as a generic :class:`~biped_course.sim.hybrid.HybridSystem`.
 
-    The guard is the swing foot's height, accepted ahead of the dead zone; a fall
+    The guard is the swing foot's height, accepted ahead of the dead zone (under the
+    contact rule (2.75), entering {y_sw <= 0, x_sw > x_dead} by either edge); a fall
     stops a phase; the reset is the impact map.  Fixed-step RK4 phases run the
     walker's compiled kernel, so Poincare analysis sees the same walk as
     :meth:`Walker.walk`.
@@ -694,16 +670,23 @@ class WalkerSystem(HybridSystem):
         n, sw = w.model.dof, w.model.swing_foot_index
         kin, p = w.model.kin, w.model.p
 
-        def guard(t, x):
-            return kin.positions(x[:n], p)[sw, 1]
+        if w.impact_rule == "contact":
+            def guard(t, x):
+                """(2.75): zero on entering {y_sw <= 0, x_sw > x_dead}, however entered."""
+                foot = kin.positions(x[:n], p)[sw]
+                return max(foot[1], w.x_dead - foot[0])
+            accept = None
+        else:
+            def guard(t, x):
+                return kin.positions(x[:n], p)[sw, 1]
 
-        def accept(t, x):
-            return kin.positions(x[:n], p)[sw, 0] > w.x_dead
+            def accept(t, x):
+                return kin.positions(x[:n], p)[sw, 0] > w.x_dead
 
         def check(t, x):
             if not np.all(np.isfinite(x)) or np.abs(x[n:]).max() > w.speed_limit:
                 return "diverged"
-            return "fall" if w._fall_point(x) >= 0 else None
+            return "fall" if w.fall_point(x) >= 0 else None
 
         def step_length(x_event):
             return kin.positions(x_event[:n], p)[sw, 0]
@@ -714,7 +697,13 @@ class WalkerSystem(HybridSystem):
                          out_size=4 * w.outputs.m + 1)
 
     def phase(self, x0, t0=0.0, method=None, Ts=None, rtol=None, atol=None, t_max=None):
-        """Integrate one swing phase, with the compiled kernel for RK4.
+        """Integrate one swing phase: the one place that chooses the integrator.
+
+        Fixed-step RK4 runs the walker's compiled kernel (its own guard, dead zone and
+        fall rules, compiled); without a kernel, and for the ``solve_ivp`` methods, the
+        generic :meth:`HybridSystem.phase` runs the walker's flow.  Under the thesis's
+        contact rule (2.75) a swing foot that starts on or under the ground ahead of the
+        dead zone is an impact at once, on either path.
 
         Parameters
         ----------
@@ -734,17 +723,50 @@ class WalkerSystem(HybridSystem):
         Returns
         -------
         Phase
-            The samples and how the phase ended.
+            The samples and how the phase ended; ``info`` holds the controller's
+            samples (``out``) and, after a fall, the point that fell (``fell_point``).
 
         Raises
         ------
         SimulationError
             For an unknown method.
         """
-        method = check_method(method or "rk4")
-        if method.lower() == "rk4" and self.walker.engine is not None:
-            ph, _, _ = self.walker.phase(x0, Ts or 1e-3, t_max or 2.0, "rk4")
+        w = self.walker
+        method = check_method(method or self.method)
+        Ts = Ts or self.Ts
+        t_max = self.t_max if t_max is None else t_max
+        x0 = np.asarray(x0, float)
+        if method.lower() == "rk4" and w.engine is not None:
+            ph = self._kernel_phase(x0, Ts, t_max)
+        elif w.impact_rule == "contact" and self._in_contact(x0):
+            ph = Phase(np.array([0.0]), x0[None, :], "impact", 0.0, x0.copy())
+        else:
+            try:
+                ph = super().phase(x0, 0.0, method, Ts, rtol, atol, t_max)
+            except SingularDecouplingError as exc:  # where it happened, not where it began
+                ph = Phase(np.array([0.0]), x0[None, :], "singular", float(exc.t or 0.0),
+                           np.r_[exc.q, exc.dq], {"error": exc})
+            if ph.status == "fall":
+                ph.info["fell_point"] = w.fall_point(ph.x_event)
+        if t0:
             ph.t = ph.t + t0
             ph.t_event += t0
-            return ph
-        return super().phase(x0, t0, method, Ts, rtol, atol, t_max)
+        return ph
+
+    def _in_contact(self, x):
+        """The swing foot on or under the ground, ahead of the dead zone (2.75)."""
+        w = self.walker
+        foot = w.model.kin.positions(x[:w.model.dof], w.model.p)[w.model.swing_foot_index]
+        return foot[1] <= 0.0 and foot[0] > w.x_dead
+
+    def _kernel_phase(self, x0, Ts, t_max):
+        """One phase in the compiled kernel, its controller samples in ``info``."""
+        w = self.walker
+        m = w.outputs.m
+        N = int(np.ceil(t_max / Ts)) + 3
+        T, X, CO = np.empty(N), np.empty((N, len(x0))), np.empty((N, 4 * m + 1))
+        k, st, te, xe, pt = w.engine.rk4_phase(
+            x0, Ts, t_max, *w._args(), w.model.swing_foot_index, w.model.hip, w.x_dead,
+            w.fall_height, w.ground_tol, w.impact_rule == "contact", w.speed_limit, T, X, CO)
+        return Phase(T[:k].copy(), X[:k].copy(), STATUS[int(st)], float(te), np.asarray(xe),
+                     {"out": CO[:k].copy(), "fell_point": int(pt)})

@@ -25,7 +25,7 @@ def check_rk4_limit(Ts_max, lam=-100.0):
     bool
         True if the answer is right, False otherwise (the verdict is also printed).
     """
-    from ...sim.walker import rk4_max_step
+    from ...sim.hybrid import rk4_max_step
     ref = rk4_max_step(lam)
     Ts_max, bad = _scalar(Ts_max, "Ts_max")
     if Ts_max is None:
