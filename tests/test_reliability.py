@@ -571,3 +571,26 @@ def test_thesis3_walks_alike_under_every_integrator(method):
     assert res.n_steps == ref.n_steps == 16, res.stop_reason
     assert res.step_times[0] == 0.0
     np.testing.assert_allclose(res.step_times[:11], ref.step_times[:11], rtol=0, atol=2e-3)
+
+
+def test_step_records_count_against_the_memory_budget(w3):
+    """Ten million steps thinned to a sample in a million still keep ten million step
+    records: refused up front.  What a step's record really costs, measured here, is
+    within what the budget counts for it."""
+    import tracemalloc
+
+    from biped_course.sim.walker import STEP_RECORD_BYTES
+    with pytest.raises(errors.SimulationError, match="over the budget of 2 GB"):
+        w3.walk(10 ** 7, w3.gait["q0"], w3.gait["dq0"], keep_every=10 ** 6)
+    w3.walk(3, w3.gait["q0"], w3.gait["dq0"])                  # warm: nothing left to load
+    tracemalloc.start()
+    try:
+        r = w3.walk(1000, w3.gait["q0"], w3.gait["dq0"], keep_every=10 ** 6, progress=False)
+        kept, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert r.n_steps == 1000 and len(r.t) <= 2
+    assert kept / 1000 < STEP_RECORD_BYTES, f"{kept / 1000:.0f} B a step kept"
+    row = 8 * (2 * w3.model.dof + 4 * w3.outputs.m + 4)        # the one step's buffer
+    buffer = row * (2.0 / 1e-3 + 3)
+    assert (peak - buffer) / 1000 < STEP_RECORD_BYTES, f"{(peak - buffer) / 1000:.0f} B"

@@ -8,7 +8,7 @@ import numpy as np
 from .outcomes import Outcome
 
 
-@dataclass
+@dataclass(slots=True)
 class Step:
     """One completed or interrupted step.
 

@@ -60,6 +60,10 @@ def _interrupted(exc):
 #: the most memory a walk's samples may take [bytes]; a walk that could need more is
 #: refused before it starts (use fewer steps, a larger Ts, or keep_every)
 MEMORY_BUDGET = 2 * 1024 ** 3
+#: what one step's record (:class:`~.results.Step`, its impulse) costs, measured with
+#: tracemalloc on long walks with samples thinned away (about 530 B kept, 710 B at the
+#: peak of the walk), with a margin
+STEP_RECORD_BYTES = 1024
 
 
 def _positive(v, name, allow_inf=False):
@@ -574,7 +578,8 @@ class Walker:
                         new = (ph.x_event, t0 + ph.t_event, x_st)
                         ended = self._phase_outcome(ph, CO, pt, here, new[1], Tsim, tstep)
                     with irq.held():
-                        chunks.append(chunk)
+                        if len(chunk[0]):                # keep_every may keep none
+                            chunks.append(chunk)
                         step_list.append(step)
                         kept += len(ph.t)
                         x, t0, x_st = new
@@ -613,16 +618,17 @@ class Walker:
         return Outcome(StopReason.DIVERGED, here, t_at, self.speed_limit)
 
     def _check_memory(self, steps, Ts, tstep, Tsim, keep_every):
-        """Refuse a walk whose samples could exceed :data:`MEMORY_BUDGET`: at most
+        """Refuse a walk whose records could exceed :data:`MEMORY_BUDGET`: at most
         tstep / Ts samples a step (and Tsim / Ts in all), each of 2n + 4m + 4 floats,
-        and one step's buffer of tstep / Ts rows while it is integrated."""
+        one step's buffer of tstep / Ts rows while it is integrated, and every step's
+        own record (:data:`STEP_RECORD_BYTES`, kept whatever ``keep_every``)."""
         row = 8 * (2 * self.model.dof + 4 * self.outputs.m + 4)
         per_step = min(tstep, Tsim) / Ts + 3
         total = min(steps * per_step, Tsim / Ts + 3 * steps) / keep_every
-        need = row * (total + per_step)
+        need = row * (total + per_step) + STEP_RECORD_BYTES * min(steps, Tsim / Ts + 1)
         if need > MEMORY_BUDGET:
             raise SimulationError(
-                f"this walk could need {need / 1024 ** 3:.3g} GB for its samples "
+                f"this walk could need {need / 1024 ** 3:.3g} GB for its samples and steps "
                 f"(steps={steps}, tstep={tstep:g} s, Ts={Ts:g} s), over the budget of "
                 f"{MEMORY_BUDGET / 1024 ** 3:.3g} GB: walk fewer steps, take a larger Ts "
                 "or a shorter tstep or Tsim, or keep every k-th sample (keep_every=k)")
