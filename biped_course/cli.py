@@ -464,12 +464,22 @@ def _walk(args):
                   progress=False, keep_every=args.keep_every)
     out = res.summary()
     out["gait"] = wk.name
-    if args.save and len(res.t):
+    status = 130 if res.outcome.reason is StopReason.INTERRUPTED else 0
+    if args.save and len(res.t) and status == 0:   # an interrupted walk is not drawn
         import matplotlib
         matplotlib.use("Agg")
-        out["saved"] = str(save_walk(res, args.save))
+        try:
+            out["saved"] = str(save_walk(res, args.save))
+        except KeyboardInterrupt:                   # the save stops; the walk is printed
+            out["saved"], status = None, 130
+            out["error"] = f"interrupted while saving {args.save}: nothing was saved"
+        except OSError as exc:
+            out["saved"], status = None, 1
+            out["error"] = f"{exc.filename}: {exc.strerror or exc}"
     _emit(out, args.json)
-    return 130 if res.outcome.reason is StopReason.INTERRUPTED else 0
+    if "error" in out:
+        print(f"python -m biped_course: error: {out['error']}", file=sys.stderr)
+    return 143 if status == 130 and _TERMINATED["seen"] else status
 
 
 def _limit_cycle(args):

@@ -594,3 +594,104 @@ def test_step_records_count_against_the_memory_budget(w3):
     row = 8 * (2 * w3.model.dof + 4 * w3.outputs.m + 4)        # the one step's buffer
     buffer = row * (2.0 / 1e-3 + 3)
     assert (peak - buffer) / 1000 < STEP_RECORD_BYTES, f"{(peak - buffer) / 1000:.0f} B"
+
+
+# ---------------------------------------------------------------------------
+# saves: bounded memory, Ctrl-C, a full disk
+# ---------------------------------------------------------------------------
+SAVE_RSS = """import json, resource, sys
+import matplotlib; matplotlib.use("Agg")
+from biped_course import gait
+from biped_course.course.plots import save_walk
+res = gait.walk("walk3", int(sys.argv[1]))
+save_walk(res, sys.argv[2])
+print(json.dumps({"rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def test_a_gif_save_holds_one_frame_at_a_time(tmp_path):
+    """Ten times the frames, about the same peak memory (matplotlib's Pillow writer
+    kept every frame: some 50 MB a step); the file is a looping GIF of all of them, at
+    10 frames per simulated second."""
+    from PIL import Image
+    rss = {}
+    for steps in (2, 20):
+        out = subprocess.run([sys.executable, "-c", SAVE_RSS, str(steps),
+                              str(tmp_path / f"w{steps}.gif")], capture_output=True,
+                             text=True, timeout=600)
+        assert out.returncode == 0, out.stderr
+        rss[steps] = json.loads(out.stdout)["rss_mb"]
+    assert rss[20] - rss[2] < 40, rss
+    res = gait.walk("walk3", 20)
+    im = Image.open(tmp_path / "w20.gif")
+    assert im.info["loop"] == 0 and im.info["duration"] == 100
+    assert im.n_frames == len(np.arange(res.t[0], res.t[-1] + 1e-12, 0.1))
+
+
+def test_ctrl_c_while_saving_stops_the_save_and_prints_the_walk(tmp_path):
+    """SIGINT after three frames: no file is left, the walk's JSON is printed with the
+    reason, status 130 (the save used to go on, and a second Ctrl-C was ignored)."""
+    code = PROBED_CLI.replace('from biped_course.cli import main', '''from biped_course.course.plots import gif
+real_add = gif.GifWriter.add
+def add(self, rgb):
+    n = real_add(self, rgb)
+    print("frame written", file=sys.stderr, flush=True)
+    return n
+gif.GifWriter.add = add
+from biped_course.cli import main''')
+    target = tmp_path / "walk.gif"
+    p = subprocess.Popen([sys.executable, "-c", code, "walk", "--steps", "20", "--save",
+                          str(target), "--json"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    frames = 0
+    for line in p.stderr:
+        frames += line.startswith("frame written")
+        if frames >= 3:
+            break
+    p.send_signal(signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    res = strict_json(out)
+    assert res["steps"] == 20 and res["saved"] is None and "interrupted while saving" in res["error"]
+    assert not target.exists()
+
+
+@pytest.fixture
+def full_disk(tmp_path):
+    """A 256 kB filesystem of its own (tmpfs; needs root, as CI has), 200 kB of it a
+    user's file, unmounted after."""
+    mnt = tmp_path / "tiny"
+    mnt.mkdir()
+    out = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=256k", "tmpfs", str(mnt)],
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        pytest.skip(f"cannot mount a small filesystem here: {out.stderr.strip()}")
+    (mnt / "theirs.txt").write_text("a user's file\n" * 14_000)
+    try:
+        yield mnt
+    finally:
+        subprocess.run(["umount", str(mnt)], check=True)
+
+
+def test_a_save_onto_a_full_disk_is_refused_before_drawing_and_leaves_nothing(full_disk):
+    """The GIF of 30 steps needs some MB: refused after the first frame (the disk is
+    asked before the rest are drawn), naming the path, the walk printed, status 1."""
+    target = full_disk / "walk.gif"
+    out = run("walk", "--steps", "30", "--save", str(target), "--json", timeout=600)
+    assert out.returncode == 1, out.stderr
+    res = strict_json(out.stdout)
+    assert res["steps"] == 30 and res["saved"] is None
+    assert str(target) in res["error"] and "space" in res["error"]
+    assert str(target) in out.stderr.strip().splitlines()[-1]
+    assert sorted(p.name for p in full_disk.iterdir()) == ["theirs.txt"]
+
+
+def test_generate_onto_a_full_disk_names_the_path_and_leaves_no_half_model(full_disk):
+    out = run("generate", "--dof", "5", "--out", str(full_disk / "rabbit"), timeout=600)
+    assert out.returncode == 1, out.stderr
+    line = out.stderr.strip().splitlines()[-1]
+    assert str(full_disk / "rabbit") in line and "space" in line
+    left = sorted(p.relative_to(full_disk).as_posix() for p in full_disk.rglob("*"))
+    assert left in (["theirs.txt"], ["rabbit", "theirs.txt"]), left
+    assert (full_disk / "theirs.txt").read_text() == "a user's file\n" * 14_000

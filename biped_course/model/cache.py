@@ -162,18 +162,54 @@ def write_atomic(path, data):
         Destination file.
     data : str or bytes
         Contents; bytes are written as they are, str as text.
+
+    Raises
+    ------
+    OSError
+        What the system refused (a full disk, no permission), naming ``path``.
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(path.suffix + f".{os.getpid()}.tmp")
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
         if isinstance(data, bytes):
             tmp.write_bytes(data)
         else:
             tmp.write_text(data)
         os.replace(tmp, path)
+    except OSError as exc:
+        if exc.filename is None:                     # a full disk says no file name
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
+        raise
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def check_free_space(folder, nbytes):
+    """Refuse, before writing, a write that the disk has no room for.
+
+    Parameters
+    ----------
+    folder : path
+        Where the files go, a folder or a file (its nearest existing parent is asked).
+    nbytes : int
+        What will be written [bytes].
+
+    Raises
+    ------
+    OSError
+        ``ENOSPC``, naming ``folder``, when less than ``nbytes`` (and 64 kB to spare)
+        is free there.
+    """
+    import errno
+    import shutil
+    probe = Path(folder)
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    free = shutil.disk_usage(probe).free
+    if free < nbytes + 65536:
+        raise OSError(errno.ENOSPC, f"no space left: {nbytes / 1024:.0f} kB to write, "
+                      f"{free / 1024:.0f} kB free", str(folder))
 
 
 _STAMP = b"# biped_course-sha256: "

@@ -317,19 +317,31 @@ class SymbolicModel:
         list of Path
             ``dynamics.py``, ``kinematics.py``, ``impact.py``, ``outputs.py`` (when
             ``outputs`` is given) and ``model.tex`` (the matrices in LaTeX).
+
+        Raises
+        ------
+        OSError
+            Naming the path: before anything is written when the disk has no room for
+            it all; when a write fails, after removing the files this call created.
         """
         folder = Path(folder)
-        written = []
-        sources = self.part_sources(cse=cse)
+        sources = {f"{prefix}{part}.py": src for part, src in self.part_sources(cse=cse).items()}
         if outputs is not None:
-            sources["outputs"] = self.outputs_source(outputs, cse=cse)
-        for part, src in sources.items():
-            path = folder / f"{prefix}{part}.py"
-            cache.write_atomic(path, src)
-            written.append(path)
-        path = folder / f"{prefix}model.tex"
-        cache.write_atomic(path, self.latex_document())
-        written.append(path)
+            sources[f"{prefix}outputs.py"] = self.outputs_source(outputs, cse=cse)
+        sources[f"{prefix}model.tex"] = self.latex_document()
+        cache.check_free_space(folder, sum(len(s.encode()) for s in sources.values()))
+        written, created = [], []
+        try:
+            for name, src in sources.items():
+                path = folder / name
+                if not path.exists():
+                    created.append(path)
+                cache.write_atomic(path, src)
+                written.append(path)
+        except OSError:
+            for path in created:                 # ours: a half-written model is no model
+                path.unlink(missing_ok=True)
+            raise
         return written
 
     # -- LaTeX ---------------------------------------------------------------

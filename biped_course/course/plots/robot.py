@@ -135,6 +135,41 @@ def strobe(res, every=0.05, ax=None, cog=True):
     return ax
 
 
+def _frames(res, idx, ax=None):
+    """The figure of a walk's animation and ``draw(j)``, which draws sample ``idx[j]``:
+    the links, the centre of gravity and its trail so far."""
+    import matplotlib.pyplot as plt
+    P = res.points
+    c = res.cog
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(8, 3))
+        fig.subplots_adjust(bottom=0.18)             # room for the x label
+    else:
+        fig = ax.figure
+    segs = _segments(res.walker.model)
+    colors = {"stance": "C0", "swing": "C1", "torso": "C2"}
+    lines = [ax.plot([], [], color=colors[role], lw=3)[0] for _, _, role in segs]
+    dot, = ax.plot([], [], "o", color="red", ms=7)
+    trail, = ax.plot([], [], color="red", lw=1)
+    ax.axhline(0, color="0.3", lw=1)
+    ax.set_xlim(P[:, :, 0].min() - 0.3, P[:, :, 0].max() + 0.3)
+    ax.set_ylim(min(-0.1, P[:, :, 1].min()), P[:, :, 1].max() + 0.2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    title = ax.set_title("")
+
+    def draw(j):
+        k = idx[j]
+        for ln, (_, (a, b), _) in zip(lines, segs):
+            ln.set_data(P[k, [a, b], 0], P[k, [a, b], 1])
+        dot.set_data([c[k, 0]], [c[k, 1]])
+        trail.set_data(c[:k + 1, 0], c[:k + 1, 1])
+        title.set_text(f"t = {res.t[k]:.2f} s, step {res.step[k] + 1}")
+        return lines + [dot, trail, title]
+    return fig, draw
+
+
 def animate(res, drop=10, interval=None, ax=None):
     """A FuncAnimation of the walk, every ``drop``-th sample (the GUI's Drop).
 
@@ -161,46 +196,24 @@ def animate(res, drop=10, interval=None, ax=None):
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation
-    P = res.points
-    c = res.cog
     idx = np.arange(0, len(res.t), max(1, int(drop)))
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(8, 3))
-    else:
-        fig = ax.figure
-    segs = _segments(res.walker.model)
-    colors = {"stance": "C0", "swing": "C1", "torso": "C2"}
-    lines = [ax.plot([], [], color=colors[role], lw=3)[0] for _, _, role in segs]
-    dot, = ax.plot([], [], "o", color="red", ms=7)
-    trail, = ax.plot([], [], color="red", lw=1)
-    ax.axhline(0, color="0.3", lw=1)
-    ax.set_xlim(P[:, :, 0].min() - 0.3, P[:, :, 0].max() + 0.3)
-    ax.set_ylim(min(-0.1, P[:, :, 1].min()), P[:, :, 1].max() + 0.2)
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    title = ax.set_title("")
-
-    def update(j):
-        k = idx[j]
-        for ln, (_, (a, b), _) in zip(lines, segs):
-            ln.set_data(P[k, [a, b], 0], P[k, [a, b], 1])
-        dot.set_data([c[k, 0]], [c[k, 1]])
-        trail.set_data(c[:k + 1, 0], c[:k + 1, 1])
-        title.set_text(f"t = {res.t[k]:.2f} s, step {res.step[k] + 1}")
-        return lines + [dot, trail, title]
+    fig, draw = _frames(res, idx, ax)
     dt = (res.t[1] - res.t[0]) if len(res.t) > 1 else 0.001
     interval = interval or max(10, 1000 * dt * drop)
-    anim = FuncAnimation(fig, update, frames=len(idx), interval=interval, blit=False)
+    anim = FuncAnimation(fig, draw, frames=len(idx), interval=interval, blit=False)
     plt.close(fig)
     return anim
 
 
-def save_walk(res, path, drop=20):
-    """Write a walk as PNG (the strobe figure) or GIF (the animation).
+def save_walk(res, path, fps=10):
+    """Write a walk as PNG (the strobe figure) or GIF (the animation, in real time).
 
     The format follows the file name's suffix: ``.png`` saves :func:`strobe` at
-    100 dpi, ``.gif`` saves :func:`animate` at 20 frames per second.
+    100 dpi; ``.gif`` draws the walk at ``fps`` frames per simulated second and writes
+    each frame as it is drawn (:class:`~.gif.GifWriter`), so memory holds one frame,
+    whatever the walk's length.  The disk is asked for room before the frames are
+    drawn (from the first frame's size); a save that fails or is interrupted (Ctrl-C)
+    removes its unfinished file.
 
     Parameters
     ----------
@@ -208,8 +221,8 @@ def save_walk(res, path, drop=20):
         The walk.
     path : str or pathlib.Path
         The file to write, ending in ``.png`` or ``.gif``.
-    drop : int, optional
-        For a GIF: animate every ``drop``-th sample.
+    fps : float, optional
+        For a GIF: frames per second of simulated (and of played) time.
 
     Returns
     -------
@@ -220,15 +233,51 @@ def save_walk(res, path, drop=20):
     ------
     ValueError
         If the file name ends in neither ``.png`` nor ``.gif``.
+    OSError
+        Naming ``path``, when the disk has no room or a write fails.
+    KeyboardInterrupt
+        After removing the unfinished file.
     """
     from pathlib import Path
+
+    from ...model.cache import check_free_space
     path = Path(path)
-    if path.suffix.lower() == ".gif":
-        from matplotlib.animation import PillowWriter
-        animate(res, drop=drop).save(path, writer=PillowWriter(fps=20))
-    elif path.suffix.lower() == ".png":
-        ax = strobe(res)
-        ax.figure.savefig(path, dpi=100, bbox_inches="tight")
-    else:
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".png"):
         raise ValueError(f"--save {path}: use a .png or .gif file name")
-    return path
+    import matplotlib.pyplot as plt
+    created = not path.exists()
+    try:
+        if suffix == ".png":
+            ax = strobe(res)
+            check_free_space(path, 2 * 1024 ** 2)
+            ax.figure.savefig(path, dpi=100, bbox_inches="tight")
+            plt.close(ax.figure)
+            return path
+        from .gif import GifWriter
+        times = np.arange(res.t[0], res.t[-1] + 1e-12, 1.0 / fps) if len(res.t) else []
+        idx = np.minimum(np.searchsorted(res.t, times), len(res.t) - 1)
+        fig, draw = _frames(res, idx)
+        try:
+            with open(path, "wb") as fh:
+                gif = GifWriter(fh, 1.0 / fps)
+                for j in range(len(idx)):
+                    draw(j)
+                    fig.canvas.draw()
+                    size = gif.add(np.asarray(fig.canvas.buffer_rgba()))
+                    if j == 0:             # room for all of them, asked before drawing
+                        check_free_space(path, int(1.5 * size * len(idx)))
+                gif.close()
+        finally:
+            plt.close(fig)
+        return path
+    except OSError as exc:
+        if created:
+            path.unlink(missing_ok=True)
+        if exc.filename is None:
+            raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from exc
+        raise
+    except BaseException:
+        if created:
+            path.unlink(missing_ok=True)
+        raise
