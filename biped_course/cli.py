@@ -356,9 +356,17 @@ def _site(args):
         raise SystemExit2(f"--timeout {args.timeout:g}: must be a positive number of seconds")
     _writable_folder(args.out)
     say = None if args.quiet or args.json else (lambda line: print(line, file=sys.stderr))
-    res = build_site(args.out, source=args.source, fast=args.fast, jobs=args.jobs,
-                     timeout=args.timeout, allow_errors=args.allow_errors,
-                     mathjax_url=args.mathjax_url, progress=say)
+    try:
+        res = build_site(args.out, source=args.source, fast=args.fast, jobs=args.jobs,
+                         timeout=args.timeout, allow_errors=args.allow_errors,
+                         mathjax_url=args.mathjax_url, progress=say)
+    except KeyboardInterrupt:              # Ctrl-C or SIGTERM: the pages built are kept
+        kept = sorted(p.relative_to(args.out).as_posix() for p in Path(args.out).rglob("*.html"))
+        message = f"interrupted: the {len(kept)} page(s) built so far are kept in {args.out}"
+        print(f"python -m biped_course: {message}", file=sys.stderr)
+        if args.json:
+            print(to_json({"error": message, "status": 130, "kept": kept}))
+        return 130
     out = {"index": str(Path(args.out) / "index.html"), "pages": len(res.pages),
            "files": len(res.files()), "wall_s": round(res.wall, 1),
            "execute_s": {k: round(v, 1) for k, v in res.seconds.items()},

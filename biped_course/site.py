@@ -382,6 +382,39 @@ def solution_page(path):
     return nb
 
 
+def _quiet_worker():
+    """A pool worker: it ignores Ctrl-C (the parent decides), ends on SIGTERM by
+    unwinding (so that its notebook's kernel is shut down on the way out), and writes
+    nothing to the terminal, nor do its kernels (a notebook that fails comes back to the
+    parent as a :class:`SiteError`).  It leads a session of its own, so a Ctrl-C at the
+    terminal reaches the parent alone, not the worker nor its kernel."""
+    import signal
+
+    def stop(signum, frame):
+        raise SystemExit(128 + signum)
+    os.setsid()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, stop)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 2)
+    os.close(devnull)
+
+
+def _stop_workers(pool):
+    """Cancel what has not started and end the notebooks running, without tracebacks."""
+    import signal
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        if proc.is_alive():
+            os.kill(proc.pid, signal.SIGTERM)     # unwinds: its kernel is shut down
+    for proc in procs:
+        proc.join(5)
+        if proc.is_alive():                       # unwound, but the pool loop caught it
+            proc.kill()
+            proc.join()
+
+
 def _execute_job(path, fast, timeout, allow_errors, name):
     """Worker of the process pool: the executed notebook as JSON text (picklable)."""
     import nbformat
@@ -635,53 +668,13 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
     names = {p.href: p.source.relative_to(root).as_posix() for p in pages}
     say = progress or (lambda line: None)
 
-    executed, seconds, failures = {}, {}, []
-    # the solutions are shown as written, not run (the chapters run; their exercises'
-    # cells are the student's), with the instructor's hidden tests left out
-    for p in pages:
-        if p.kind == "solution":
-            executed[p.href], seconds[p.href] = solution_page(p.source), 0.0
-    run = [p for p in pages if p.kind != "solution"]
-    args = [(str(p.source), fast, timeout, allow_errors, names[p.href]) for p in run]
-    if int(jobs) == 1:
-        for p, a in zip(run, args):
-            try:
-                nb, s = execute_notebook(*a)
-            except SiteError as exc:
-                failures.append(str(exc))
-                say(f"FAILED {names[p.href]}")
-                continue
-            executed[p.href], seconds[p.href] = nb, s
-            say(f"{names[p.href]}: {s:.1f} s")
-    else:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
-        ctx = multiprocessing.get_context("spawn")
-        with ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx) as pool:
-            futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
-            for fut in as_completed(futures):
-                p = futures[fut]
-                try:
-                    text, s = fut.result()
-                except SiteError as exc:
-                    failures.append(str(exc))
-                    say(f"FAILED {names[p.href]}")
-                    continue
-                executed[p.href] = nbformat.reads(text, as_version=4)
-                seconds[p.href] = s
-                say(f"{names[p.href]}: {s:.1f} s")
-    if failures:
-        order = {names[p.href]: k for k, p in enumerate(pages)}
-        failures.sort(key=lambda m: order.get(m.split(":", 1)[0], 0))
-        raise SiteError(f"{len(failures)} notebook(s) failed to execute:\n  "
-                        + "\n  ".join(failures))
-
     links = _Links(root, pages)
     exporter = _exporter()
     mathjax = _mathjax(out, mathjax_url)
-    warnings = []
-    for i, p in enumerate(pages):
-        nb = executed[p.href]
+    seconds, failures, warnings = {}, [], []
+
+    def write_page(p, nb):
+        """One page, written as soon as its notebook is ready (an interrupt keeps it)."""
         for k, cell, ename, evalue in _cell_errors(nb):
             warnings.append(_describe(names[p.href], k, cell, f"{ename}: {evalue} (shown on "
                                       "the page: allow_errors)"))
@@ -692,8 +685,58 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
         exporter.mathjax_url = mathjax(p.href.count("/"))
         body, _ = exporter.from_notebook_node(nb, resources=resources)
         body = links.rewrite(body, posixpath.dirname(names[p.href]), p.href)
-        body = body.replace(_BAR_SLOT, _bar(pages, i, p.href), 1)
+        body = body.replace(_BAR_SLOT, _bar(pages, pages.index(p), p.href), 1)
         (out / p.href).write_text(body, encoding="utf-8")
+
+    # the solutions are shown as written, not run (the chapters run; their exercises'
+    # cells are the student's), with the instructor's hidden tests left out
+    for p in pages:
+        if p.kind == "solution":
+            write_page(p, solution_page(p.source))
+            seconds[p.href] = 0.0
+    run = [p for p in pages if p.kind != "solution"]
+    args = [(str(p.source), fast, timeout, allow_errors, names[p.href]) for p in run]
+    if int(jobs) == 1:
+        for p, a in zip(run, args):
+            try:
+                nb, s = execute_notebook(*a)
+            except SiteError as exc:
+                failures.append(str(exc))
+                say(f"FAILED {names[p.href]}")
+                continue
+            write_page(p, nb)
+            seconds[p.href] = s
+            say(f"{names[p.href]}: {s:.1f} s")
+    else:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+        ctx = multiprocessing.get_context("spawn")
+        pool = ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx,
+                                   initializer=_quiet_worker)
+        try:
+            futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
+            for fut in as_completed(futures):
+                p = futures[fut]
+                try:
+                    text, s = fut.result()
+                except Exception as exc:        # noqa: BLE001  (a worker that died, too)
+                    failures.append(str(exc) if isinstance(exc, SiteError) else
+                                    f"{names[p.href]}: {type(exc).__name__}: {exc}")
+                    say(f"FAILED {names[p.href]}")
+                    continue
+                write_page(p, nbformat.reads(text, as_version=4))
+                seconds[p.href] = s
+                say(f"{names[p.href]}: {s:.1f} s")
+        except BaseException:           # Ctrl-C, SIGTERM: stop the workers, keep the pages
+            _stop_workers(pool)
+            raise
+        else:
+            pool.shutdown()
+    if failures:
+        order = {names[p.href]: k for k, p in enumerate(pages)}
+        failures.sort(key=lambda m: order.get(m.split(":", 1)[0], 0))
+        raise SiteError(f"{len(failures)} notebook(s) failed to execute:\n  "
+                        + "\n  ".join(failures))
 
     # the errata, the solutions' index and the course's index
     errata = root / ERRATA

@@ -268,3 +268,56 @@ def test_site_flags_are_checked_before_any_work(tmp_path):
     proc = subprocess.run([*base[:-1], str(tmp_path / "file" / "s")], cwd=ROOT,
                           capture_output=True, text=True)
     assert proc.returncode == 1 and "not a folder" in proc.stderr, proc.stderr
+
+
+def _tagged(tag):
+    """The processes whose environment holds ``tag`` (a build's workers and kernels
+    inherit it, whatever session they lead)."""
+    pids = []
+    for env in Path("/proc").glob("[0-9]*/environ"):
+        try:
+            if tag.encode() in env.read_bytes():
+                pids.append(int(env.parent.name))
+        except OSError:
+            pass
+    return pids
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_an_interrupted_parallel_build_keeps_its_pages_and_leaves_no_process(tmp_path, sig):
+    """--jobs 2 on a chapter that never ends: once the quick chapter's page is written,
+    a Ctrl-C at the terminal (SIGINT to the whole process group) or a SIGTERM to the
+    command: status 130 or 143, the page kept and listed, no traceback, and no worker or
+    kernel left running."""
+    import os
+    import signal
+    import uuid
+    src = tmp_path / "src"
+    _notebook(src / "notebooks" / "01_quick.ipynb", "md:# Quick", "print(1)")
+    _notebook(src / "notebooks" / "02_endless.ipynb", "md:# Endless", "while True:\n    pass")
+    out = tmp_path / "site"
+    tag = f"BIPED_COURSE_TEST_TAG_{uuid.uuid4().hex}"
+    p = subprocess.Popen([sys.executable, "-m", "biped_course", "site", "--out", str(out),
+                          "--source", str(src), "--jobs", "2", "--json"], cwd=ROOT,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, tag: "1"}, start_new_session=True,
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    page = out / "01_quick.html"
+    deadline = time.monotonic() + 300                 # a bound on the wait, not a race
+    while not page.exists() and p.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert page.exists(), p.stderr.read() if p.poll() is not None else "no page in 300 s"
+    if sig == "SIGINT":
+        os.killpg(p.pid, signal.SIGINT)
+    else:
+        p.send_signal(signal.SIGTERM)
+    stdout, stderr = p.communicate(timeout=120)
+    assert p.returncode == (130 if sig == "SIGINT" else 143), stderr
+    res = json.loads(stdout)
+    assert res["status"] == 130 and "01_quick.html" in res["kept"]
+    assert "Traceback" not in stderr, stderr
+    assert page.exists() and not (out / "02_endless.html").exists()
+    deadline = time.monotonic() + 60                  # the kernels' own shutdown
+    while _tagged(tag) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not _tagged(tag), "processes of the build left running"
