@@ -695,3 +695,14 @@ def test_generate_onto_a_full_disk_names_the_path_and_leaves_no_half_model(full_
     left = sorted(p.relative_to(full_disk).as_posix() for p in full_disk.rglob("*"))
     assert left in (["theirs.txt"], ["rabbit", "theirs.txt"]), left
     assert (full_disk / "theirs.txt").read_text() == "a user's file\n" * 14_000
+
+
+def test_generate_shipped_writes_where_out_says_and_not_into_the_package(tmp_path):
+    from biped_course.model import shipped
+    before = (shipped.SHIPPED / "manifest.json").read_bytes()
+    out = run("generate", "--shipped", "--out", str(tmp_path / "gen"), "--json", timeout=600)
+    assert out.returncode == 0, out.stderr
+    files = [Path(f) for f in strict_json(out.stdout)["files"]]
+    assert files and all(tmp_path / "gen" in f.parents for f in files)
+    assert (tmp_path / "gen" / "manifest.json").read_bytes() == before   # the same models
+    assert (shipped.SHIPPED / "manifest.json").read_bytes() == before
