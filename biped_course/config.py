@@ -139,3 +139,38 @@ class Settings:
 
 #: the settings in force, read from the environment when the package was imported
 settings = Settings.from_environ()
+
+
+def course_source(source=None, package_dir=None):
+    """The course's repository, where the instructor's tools read the notebooks.
+
+    Parameters
+    ----------
+    source : path, optional
+        Given (``--source``): used as it is.
+    package_dir : path, optional
+        Where the package lives; by default this package's folder.  A source checkout
+        (an editable install) has the course's ``notebooks/`` beside it.
+
+    Returns
+    -------
+    pathlib.Path
+        ``source``, else the checkout the package was loaded from.
+
+    Raises
+    ------
+    BipedCourseError
+        When no source is given and the package is installed away from a checkout (no
+        ``notebooks/`` beside it): the site, the release and the grader need one.
+    """
+    from pathlib import Path
+
+    from .errors import BipedCourseError
+    if source is not None:
+        return Path(source).resolve()
+    root = Path(package_dir or Path(__file__).parent).resolve().parent
+    if not (root / "notebooks").is_dir():
+        raise BipedCourseError(
+            f"the package is installed at {root} without the course's notebooks: pass the "
+            "course's repository with --source DIR (or source= in Python)")
+    return root

@@ -37,10 +37,10 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .config import course_source
 from .errors import SiteError
 
 #: the repository the package was loaded from (an editable install or a checkout)
-REPOSITORY = Path(__file__).resolve().parent.parent
 #: the errata page's source, relative to the repository
 ERRATA = "docs/errata.md"
 #: the MathJax configuration the pages load (TeX input, HTML-CSS output, Safe mode)
@@ -230,7 +230,7 @@ def course_pages(source=None):
     SiteError
         When ``source`` has no ``notebooks/`` folder or it holds no chapter.
     """
-    root = Path(source) if source is not None else REPOSITORY
+    root = course_source(source)
     nbdir = root / "notebooks"
     if not nbdir.is_dir():
         raise SiteError(f"{nbdir}: no notebooks folder (pass the repository's root as the "
@@ -661,7 +661,7 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
         raise SiteError(f"jobs {jobs}: execute at least one notebook at a time")
     if not timeout > 0:
         raise SiteError(f"timeout {timeout}: must be a positive number of seconds")
-    root = Path(source).resolve() if source is not None else REPOSITORY
+    root = course_source(source)
     pages = course_pages(root)
     out = Path(out)
     (out / "solutions").mkdir(parents=True, exist_ok=True)

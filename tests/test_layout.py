@@ -366,3 +366,19 @@ def test_the_environment_is_read_in_one_place():
     with pytest.raises(AttributeError, match="no such setting: fats"):
         with bc.settings.override(fats=True):
             pass
+
+
+def test_the_instructor_tools_find_the_course_or_ask_for_it(tmp_path):
+    """From a source checkout the tools read its notebooks; installed elsewhere (no
+    notebooks/ beside the package) they ask for --source, by name, instead of reading
+    site-packages; a given source is used as it is."""
+    from biped_course.config import course_source
+    from biped_course.site import course_pages
+    assert course_source() == ROOT and (ROOT / "notebooks").is_dir()
+    installed = tmp_path / "site-packages" / "biped_course"
+    installed.mkdir(parents=True)
+    with pytest.raises(errors.BipedCourseError, match="--source DIR"):
+        course_source(package_dir=installed)
+    assert course_source(tmp_path) == tmp_path.resolve()
+    with pytest.raises(errors.SiteError, match="no notebooks folder"):
+        course_pages(tmp_path)
