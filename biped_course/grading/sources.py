@@ -1,43 +1,15 @@
-"""The exercises, graded the nbgrader way.
-
-Each chapter is written once, by the instructor, in ``notebooks/solutions/NN_name.ipynb``:
-the text, the exercises, the solutions and the grading tests.  nbgrader's cell metadata
-marks the parts:
-
-- a *solution* cell (``nbgrader.solution``) holds the student's part between
-  ``### BEGIN SOLUTION`` and ``### END SOLUTION``;
-- a *test* cell (``nbgrader.grade``, ``nbgrader.points``) holds the checks a student
-  sees, then ``### BEGIN HIDDEN TESTS`` ... ``### END HIDDEN TESTS`` with the cases the
-  student never sees;
-- an *explanation* cell (tag ``explanation``) says why the solution is right and why the
-  common wrong answer fails.
-
-:func:`release` writes the student notebook ``notebooks/NN_name.ipynb`` of every source
-with nbgrader's own preprocessors (solutions replaced by ``raise NotImplementedError()``,
-hidden tests removed, outputs cleared), the explanations dropped, the relative links
-re-aimed from ``solutions/`` to ``notebooks/``, and the exercise cells tagged
-``skip-execution`` so that nbmake runs the rest of the released chapter.
-
-:func:`grade_notebook` grades one filled-in notebook without any course setup: it puts the
-instructor's test cells (hidden tests included) back in place of the student's, runs the
-notebook in a fresh kernel with a time limit on every cell, and gives each exercise its
-points when its test cell ran without an error, else zero with the reason.  The same
-sources serve an nbgrader course (``nbgrader generate_assignment``, ``autograde``,
-``generate_feedback``, the formgrader): see docs/instructors.md.
-"""
+"""The instructor's sources and the students' notebooks made from them (nbgrader's metadata, release)."""
 from __future__ import annotations
 
 import copy
 import os
 import re
-import time
 from pathlib import Path
 
-from .errors import GradingError
-from .site import kernel_env
+from ..config import course_source
+from ..errors import GradingError
 
-#: the repository the package was loaded from
-REPOSITORY = Path(__file__).resolve().parent.parent
+
 #: the instructor's sources, relative to the repository
 SOURCES = "notebooks/solutions"
 #: the tag of the explanation cells (dropped from the student version)
@@ -189,7 +161,7 @@ def sources(root=None):
     list of pathlib.Path
         ``notebooks/solutions/NN_name.ipynb`` for every chapter written as a source.
     """
-    folder = Path(root or REPOSITORY) / SOURCES
+    folder = course_source(root) / SOURCES
     return sorted(p for p in folder.glob("*.ipynb") if _SOURCE.match(p.name))
 
 
@@ -265,7 +237,7 @@ def release(root=None, check=False):
         The notebooks written, or with ``check`` the stale ones.
     """
     import nbformat
-    root = Path(root or REPOSITORY)
+    root = course_source(root)
     out = []
     for src in sources(root):
         dst = root / "notebooks" / src.name
@@ -299,121 +271,9 @@ def source_of(path, root=None):
         When no source has that name.
     """
     name = Path(path).name
-    src = Path(root or REPOSITORY) / SOURCES / name
+    src = course_source(root) / SOURCES / name
     if not src.is_file() or not _SOURCE.match(name):
         known = ", ".join(p.name for p in sources(root)) or "none"
         raise GradingError(f"{name}: no instructor source {SOURCES}/{name} to grade it "
                            f"against (sources: {known})")
     return src
-
-
-def _error_text(cell, timeout):
-    for o in cell.get("outputs", []):
-        if o.get("output_type") == "error":
-            if o.get("ename") in ("KeyboardInterrupt", "CellTimeoutError"):
-                # nbclient interrupts a cell that outlives its time limit
-                return f"a time-out: the cell ran longer than {timeout:g} s and was stopped"
-            return f"{o.get('ename', 'Error')}: {o.get('evalue', '')}".strip()
-    return None
-
-
-def _stdout(cell, limit=600):
-    text = "".join(o.get("text", "") for o in cell.get("outputs", [])
-                   if o.get("output_type") == "stream")
-    text = text.strip()
-    return text if len(text) <= limit else text[:limit] + " ..."
-
-
-def grade_notebook(path, root=None, timeout=60.0, fast=True):
-    """Grade one filled-in notebook against its instructor source, without a course.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The student's notebook (``NN_name.ipynb``, anywhere).
-    root : str or pathlib.Path, optional
-        The repository holding the sources; default the one the package was loaded from.
-    timeout : float, optional
-        The longest a single cell may run [s]; a cell that takes longer is interrupted
-        and its exercise scores zero.
-    fast : bool, optional
-        Run in the course's fast mode (``BIPED_COURSE_FAST=1``), as the tests do.
-
-    Returns
-    -------
-    dict
-        ``{"notebook", "score", "max_score", "exercises": [{"id", "score", "max_score",
-        "feedback"}], "seconds"}``: an exercise gets its points when its test cell (the
-        instructor's, hidden tests included) ran without an error.
-
-    Raises
-    ------
-    GradingError
-        When the notebook cannot be read or has no instructor source.
-    """
-    from nbclient import NotebookClient
-    from nbclient.exceptions import DeadKernelError
-    t0 = time.perf_counter()
-    root = Path(root or REPOSITORY)
-    student = _read(path)
-    src = _read(source_of(path, root))
-    tests = [c for c in src.cells if is_test(c)]
-    by_id = {_nbgrader(c)["grade_id"]: c for c in tests}
-    nb = copy.deepcopy(student)
-    present = set()
-    for cell in nb.cells:
-        gid = _nbgrader(cell).get("grade_id")
-        if cell.cell_type == "code" and gid in by_id:
-            cell.source = by_id[gid].source          # the instructor's tests, hidden ones too
-            present.add(gid)
-        tags = cell.get("metadata", {}).get("tags", [])
-        if SKIP in tags:
-            tags.remove(SKIP)
-        if "raises-exception" in tags:
-            tags.remove("raises-exception")
-        if cell.cell_type == "code":
-            cell.outputs, cell.execution_count = [], None
-    died = None
-    client = NotebookClient(
-        nb, timeout=float(timeout), kernel_name="python3", allow_errors=True,
-        interrupt_on_timeout=True,
-        error_on_timeout={"ename": "CellTimeoutError",
-                          "evalue": f"the cell ran longer than {timeout:g} s and was stopped",
-                          "traceback": []},
-        resources={"metadata": {"path": str(root / "notebooks")}})
-    try:
-        client.execute(env=kernel_env(fast))
-    except DeadKernelError as exc:
-        died = f"the kernel died ({exc})"
-    except Exception as exc:                    # noqa: BLE001 - report, don't crash
-        died = f"the notebook could not be run ({type(exc).__name__}: {exc})"
-    ran = {_nbgrader(c).get("grade_id"): c for c in nb.cells if c.cell_type == "code"}
-    exercises = []
-    for test in tests:
-        gid = _nbgrader(test)["grade_id"]
-        pts = float(_nbgrader(test).get("points", 0))
-        ex = {"id": exercise_id(gid), "score": 0.0, "max_score": pts, "feedback": ""}
-        cell = ran.get(gid)
-        if gid not in present:
-            ex["feedback"] = "the exercise's test cell is missing from the notebook"
-        elif cell.get("execution_count") is None and not cell.get("outputs"):
-            ex["feedback"] = died or "the test cell did not run"
-        else:
-            err = _error_text(cell, timeout)
-            if err is None:
-                ex["score"], ex["feedback"] = pts, "passed"
-            else:
-                sol = ran.get(gid[:-len("_test")]) if gid.endswith("_test") else None
-                sol_err = _error_text(sol, timeout) if sol is not None else None
-                hint = _stdout(cell)
-                parts = []
-                if sol_err:
-                    parts.append(f"the solution cell raised {sol_err}")
-                parts.append(f"the test raised {err}")
-                if hint:
-                    parts.append(f"feedback: {hint}")
-                ex["feedback"] = "; ".join(parts)
-        exercises.append(ex)
-    return {"notebook": str(path), "score": sum(e["score"] for e in exercises),
-            "max_score": sum(e["max_score"] for e in exercises), "exercises": exercises,
-            "seconds": round(time.perf_counter() - t0, 1)}
