@@ -168,7 +168,8 @@ def build_parser():
     gr = sub.add_parser("grade", help="grade one filled-in notebook against its source")
     gr.add_argument("notebook", help="the student's NN_name.ipynb")
     gr.add_argument("--timeout", type=float, default=60.0,
-                    help="the longest one cell may run [s] (default 60)")
+                    help="the longest one cell may run [s] (default 60); a cell that runs "
+                         "longer fails, and so does every exercise after it")
     gr.add_argument("--full", action="store_true",
                     help="run in full mode (default: the fast mode of the tests)")
     gr.add_argument("--source", help="the repository holding the sources")
@@ -407,6 +408,10 @@ def _grade(args):
         for e in out["exercises"]:
             print(f"{e['id']:>6}  {e['score']:g}/{e['max_score']:g}  {e['feedback']}")
         print(f"score {out['score']:g}/{out['max_score']:g}")
+        if not out.get("confined", True):
+            print("warning: the kernel ran unconfined (no Landlock on this system): the "
+                  "student's code could write anything this user can; grade in a "
+                  "container (docs/instructors.md)", file=sys.stderr)
     return 0
 
 
