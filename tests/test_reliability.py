@@ -54,10 +54,21 @@ sys.exit(main())
 """
 
 
-def probed(*args, **kw):
+def probed(*args, code=PROBED_CLI, **kw):
     """The command line under :data:`PROBED_CLI` (a ``Popen`` with text pipes)."""
-    return subprocess.Popen([sys.executable, "-c", PROBED_CLI, *args], stdout=subprocess.PIPE,
+    return subprocess.Popen([sys.executable, "-c", code, *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, **kw)
+
+
+def wait_for(p, word, count):
+    """Read ``p``'s stderr until ``count`` lines start with ``word`` (the event waited
+    for); returns what was read."""
+    seen = []
+    for line in p.stderr:
+        seen.append(line)
+        if sum(ln.startswith(word) for ln in seen) >= count:
+            break
+    return "".join(seen)
 
 
 # ---------------------------------------------------------------------------
@@ -293,14 +304,10 @@ def test_ctrl_c_returns_the_steps_walked_so_far(w3):
     print, before the third is)."""
     p = probed("walk", "--steps", "2000", "--json",
                preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    seen = []
-    for line in p.stderr:
-        seen.append(line)
-        if sum(ln.startswith("phase done") for ln in seen) >= 3:
-            break
+    seen = wait_for(p, "phase done", 3)
     p.send_signal(signal.SIGINT)
     out, rest = p.communicate(timeout=120)
-    err = "".join(seen) + rest
+    err = seen + rest
     assert p.returncode == 130, err
     res = strict_json(out)
     assert res["stop_reason"].startswith("interrupted") and 2 <= res["steps"] < 2000
@@ -490,11 +497,7 @@ def test_errors_under_json_are_json(args, status, culprit):
 def test_sigterm_keeps_the_walk_like_ctrl_c(w3):
     """SIGTERM once two phases have ended: the walk walked so far is printed, status 143."""
     p = probed("walk", "--steps", "2000", "--json")
-    seen = 0
-    for line in p.stderr:
-        seen += line.startswith("phase done")
-        if seen >= 3:
-            break
+    wait_for(p, "phase done", 3)
     p.send_signal(signal.SIGTERM)
     out, err = p.communicate(timeout=120)
     assert p.returncode == 143, err
@@ -640,15 +643,9 @@ def add(self, rgb):
 gif.GifWriter.add = add
 from biped_course.cli import main''')
     target = tmp_path / "walk.gif"
-    p = subprocess.Popen([sys.executable, "-c", code, "walk", "--steps", "20", "--save",
-                          str(target), "--json"], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True,
-                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    frames = 0
-    for line in p.stderr:
-        frames += line.startswith("frame written")
-        if frames >= 3:
-            break
+    p = probed("walk", "--steps", "20", "--save", str(target), "--json", code=code,
+               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    wait_for(p, "frame written", 3)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
     assert p.returncode == 130, err
