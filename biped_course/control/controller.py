@@ -9,12 +9,12 @@ import numpy as np
 
 from scipy.linalg import lapack
 
+from .. import docs
 from ..errors import DesignError, SingularDecouplingError  # noqa: F401  (re-exported)
 
 
 def _solve(A, b):
-    """A^-1 b by LAPACK's gesv, without numpy's per-call overhead (a few microseconds
-    count: the closed loop is evaluated four times per RK4 step)."""
+    """A^-1 b by LAPACK's gesv, without numpy's per-call overhead (4 per RK4 step)."""
     x, info = lapack.dgesv(A, b)[2:]
     if info != 0:
         raise np.linalg.LinAlgError("singular matrix")
@@ -26,25 +26,17 @@ def _singular_values(A):
     return lapack.dgesdd(A, compute_uv=0)[1]
 
 
+@docs.fill
 class Controller:
     """u = (L_g L_f h)^-1 (v - L_f^2 h), v = -K z (2.107), (2.123), then saturation.
 
-    ``model``: a :class:`~biped_course.model.numeric.NumericModel`; ``outputs``: a
-    :class:`~biped_course.control.outputs.OutputFamily`; ``K``: the LQR gain over
-    z = [y1, y1', y2, y2', ...] (2.121); ``u_max``: torque limit (scalar or per input;
-    None for no saturation); ``cond_max``: the condition number of the decoupling
-    matrix above which it counts as singular.
-
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    outputs : OutputFamily
-        The outputs; as many as the model has inputs.
+    {model} {outputs}
+        As many as the model has inputs.
     K : array_like, shape (m, 2m)
-        The LQR gain.
-    u_max : float or array_like, optional
-        Torque limit [N m], scalar or per input; None for no saturation.
+        The LQR gain over z = [y1, y1', y2, y2', ...] (2.121).
+    {u_max}
     cond_max : float, optional
         Condition number above which the decoupling matrix counts as singular.
 
@@ -87,10 +79,7 @@ class Controller:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
@@ -115,10 +104,8 @@ class Controller:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,), optional
-            Joint velocities [rad/s]; zero by default.
+        {q} {dq}
+            Zero by default.
 
         Returns
         -------
@@ -145,9 +132,7 @@ class Controller:
         return np.column_stack([y, dy]).ravel()
 
     def _pass(self, q, dq, t=None, v=None):
-        """One pass of the closed loop (fig. 3.1): one linear solve with D for
-        [D^-1 B, D^-1 h], the outputs, the LQR, the decoupling solve, saturation.
-        Returns (ddq, M, u, y, dy, cond)."""
+        """(ddq, M, u, y, dy, cond): one pass of the closed loop of fig. 3.1."""
         ql, dql = list(q), list(dq)
         rhs = self._rhs
         rhs[:, -1] = self._dyn.h(ql, dql, self._p)
@@ -171,10 +156,7 @@ class Controller:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
         t : float, optional
             Time [s], reported in the error if the decoupling matrix is singular.
         v : array_like, shape (m,), optional
@@ -250,6 +232,8 @@ class Controller:
             return np.concatenate([x[n:], ddq])
         return f
 
+
+@docs.fill
 def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=1e-10,
                     atol=1e-10):
     """Compare the IO-linearized robot with its linear replacement (section 2.7).
@@ -259,10 +243,9 @@ def linearity_check(model, outputs, q_free, t_end=0.5, v=None, plant=None, rtol=
 
     Parameters
     ----------
-    model : NumericModel
-        The model that is linearized.
-    outputs : OutputFamily
-        The outputs.
+    {model}
+        The one that is linearized.
+    {outputs}
     q_free : array_like
         A pose whose uncontrolled coordinates are used; the controlled ones are set
         so that y = 0, and dq = 0.

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import docs
 from ..errors import DesignError
 from ..model.presets import PRESETS, default_preset
 from . import lqr as lqr_mod
@@ -34,13 +35,13 @@ def default_bounds(m):
     return [0.1, 1.0] * m, [20.0] * m
 
 
+@docs.fill
 def make_outputs(dof, kind="thesis"):
     """The default outputs of a registered family (:meth:`OutputFamily.kinds`).
 
     Parameters
     ----------
-    dof : int
-        Number of links.
+    {dof}
     kind : str, optional
         Name of the output family.
 
@@ -57,17 +58,15 @@ def make_outputs(dof, kind="thesis"):
     return OutputFamily.family(kind).default(dof)
 
 
+@docs.fill
 def reference_pose(dof, convention, outputs):
     """The pose the design is evaluated at: the preset's q0 with the outputs zeroed.
 
     Parameters
     ----------
-    dof : int
-        Number of links.
-    convention : {"physical", "thesis"}
-        Model convention (picks the default preset).
-    outputs : OutputFamily
-        The outputs to zero.
+    {dof} {convention}
+    {outputs}
+        They are zeroed.
 
     Returns
     -------
@@ -86,6 +85,7 @@ def reference_pose(dof, convention, outputs):
     return pose_on_outputs(outputs, q0)
 
 
+@docs.fill
 def symbolic_relative_degree(sym, outputs):
     """Relative degrees by the algorithm of fig. 2.5a on f, g of (2.109)-(2.110).
 
@@ -93,8 +93,7 @@ def symbolic_relative_degree(sym, outputs):
     ----------
     sym : SymbolicModel
         The symbolic model.
-    outputs : OutputFamily
-        The outputs.
+    {outputs}
 
     Returns
     -------
@@ -111,16 +110,14 @@ def symbolic_relative_degree(sym, outputs):
     return relative_degree(outputs.symbolic(sym.q), f, g, xi).r
 
 
+@docs.fill
 @dataclass
 class Design:
     """A controller design, as :func:`design` returns it.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    outputs : OutputFamily
-        The outputs.
+    {model} {outputs}
     relative_degree : list of int
         Relative degree of each output.
     lqr : LQRResult
@@ -142,8 +139,7 @@ class Design:
 
         Parameters
         ----------
-        u_max : float or array_like, optional
-            Torque limit [N m], scalar or per input; None for no saturation.
+        {u_max}
         **kw
             Further keyword arguments of :class:`Controller` (``cond_max``).
 
@@ -174,6 +170,7 @@ class Design:
                 "outputs": self.outputs.names}
 
 
+@docs.fill
 def design(dof=3, convention="physical", outputs="thesis", z_max=None, v_max=None,
            N=None, params=None, symbolic_check=True):
     """Outputs + relative degree + LQR for a dof-3 or dof-5 model (shape coordinates).
@@ -182,16 +179,14 @@ def design(dof=3, convention="physical", outputs="thesis", z_max=None, v_max=Non
     ----------
     dof : int, optional
         Number of links, 3 or 5.
-    convention : {"physical", "thesis"}
-        Model convention.
+    {convention}
     outputs : str or OutputFamily, optional
         An output family's name (its default outputs) or the outputs themselves.
-    z_max, v_max : sequence of float, optional
-        Bounds for Bryson's rule (2.131); default :func:`default_bounds`.
+    {bounds}
+        Default :func:`default_bounds`.
     N : array_like, optional
         Cross weight of the LQR cost (2.128).
-    params : dict, optional
-        Parameter set; None takes the default preset.
+    {params}
     symbolic_check : bool, optional
         Compute the relative degree symbolically (fig. 2.5a) instead of taking the
         outputs' own.

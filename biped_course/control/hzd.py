@@ -45,6 +45,7 @@ from math import comb
 
 import numpy as np
 
+from .. import docs
 from ..errors import DesignError
 from .outputs import VirtualConstraints
 
@@ -98,15 +99,15 @@ def surface(out, s):
     return q, dq, ddq, theta
 
 
+@docs.fill
 def surface_impact(model, out):
     """The impact at the end of the constraint surface (s = 1), per unit phase rate.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model (shape coordinates).
-    out : VirtualConstraints
-        The constraints.
+    {model}
+        In shape coordinates.
+    {out}
 
     Returns
     -------
@@ -127,6 +128,7 @@ def surface_impact(model, out):
             "liftoff": float(r.dq_extended[-1]), "step_length": float(foot[0])}
 
 
+@docs.fill
 def invariant_outputs(model, out, foot_tol=1e-6):
     """Hybrid-invariant constraints: alpha_0, alpha_1 and theta_start from the impact.
 
@@ -137,10 +139,10 @@ def invariant_outputs(model, out, foot_tol=1e-6):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model (shape coordinates).
-    out : VirtualConstraints
-        The constraints; degree M >= 3.
+    {model}
+        In shape coordinates.
+    {out}
+        Of Bezier degree M >= 3.
     foot_tol : float, optional
         The swing foot must be within this of the ground at s = 1 [m].
 
@@ -184,15 +186,13 @@ def invariant_outputs(model, out, foot_tol=1e-6):
     return out.copy(alpha=alpha, theta_start=th_start)
 
 
+@docs.fill
 def invariance_error(model, out, theta_dot=1.0):
     """How far the impact throws the end of the constraint surface off it.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    out : VirtualConstraints
-        The constraints.
+    {model} {out}
     theta_dot : float, optional
         The pre-impact phase rate [rad/s].
 
@@ -207,6 +207,7 @@ def invariance_error(model, out, theta_dot=1.0):
     return float(np.abs(y).max()), float(np.abs(dy).max())
 
 
+@docs.fill
 @dataclass
 class ZeroDynamics:
     """The hybrid zero dynamics of a walker on invariant constraints.
@@ -227,10 +228,7 @@ class ZeroDynamics:
         Distance covered by one step [m].
     impact : dict
         :func:`surface_impact` at unit phase rate.
-    out : VirtualConstraints
-        The constraints.
-    model : NumericModel
-        The model.
+    {out} {model}
     """
     delta_zero: float
     V_zero: float
@@ -255,8 +253,7 @@ class ZeroDynamics:
 
     @property
     def margin(self):
-        """min over theta of delta_zero^2 zeta* - V(theta) [(kg m^2/s)^2]; > 0 when
-        the phase velocity stays positive over the whole step."""
+        """min over theta of delta_zero^2 zeta* - V(theta) [(kg m^2/s)^2], > 0 to walk."""
         return float(self.delta_zero_sq * self.zeta_star - self.V.max())
 
     @property
@@ -290,8 +287,7 @@ class ZeroDynamics:
 
         Parameters
         ----------
-        zeta_minus : float, optional
-            Pre-impact zeta of the previous step; default the fixed point zeta*.
+        {zeta_minus}
 
         Returns
         -------
@@ -323,8 +319,7 @@ class ZeroDynamics:
 
         Parameters
         ----------
-        zeta_minus : float, optional
-            Pre-impact zeta; default the fixed point.
+        {zeta_minus}
 
         Returns
         -------
@@ -365,15 +360,14 @@ def _sigma_terms(model, q, dqd):
     return I, Gn
 
 
+@docs.fill
 def impact_gain(model, out, imp=None):
     """delta_zero = sigma+ / sigma-, the impact's gain on the angular momentum.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    out : VirtualConstraints
-        The (invariant) constraints.
+    {model} {out}
+        Invariant.
     imp : dict, optional
         :func:`surface_impact`, if already computed.
 
@@ -389,15 +383,14 @@ def impact_gain(model, out, imp=None):
     return float(s_plus / s_minus)
 
 
+@docs.fill
 def restricted_map(model, out, nodes=16):
     """delta_zero and V_zero alone, by Gauss-Legendre quadrature: the cheap 1-D map.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    out : VirtualConstraints
-        The (invariant) constraints.
+    {model} {out}
+        Invariant.
     nodes : int, optional
         Quadrature nodes over the step.
 
@@ -414,15 +407,15 @@ def restricted_map(model, out, nodes=16):
     return impact_gain(model, out), V_zero
 
 
+@docs.fill
 def zero_dynamics(model, out, samples=129, check=True, tol=1e-7):
     """The hybrid zero dynamics of ``out`` on ``model``.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model (shape coordinates; last coordinate absolute, unactuated).
-    out : VirtualConstraints
-        Hybrid-invariant constraints (:func:`invariant_outputs`).
+    {model}
+        In shape coordinates: the last coordinate absolute, unactuated.
+    {invariant_out}
     samples : int, optional
         Grid points over the step (odd; Simpson's rule).
     check : bool, optional
@@ -461,15 +454,13 @@ def zero_dynamics(model, out, samples=129, check=True, tol=1e-7):
                         imp["step_length"], imp, out, model)
 
 
+@docs.fill
 def periodic_state(model, out, what="these constraints"):
     """The post-impact state of the HZD's periodic orbit, or a clear error.
 
     Parameters
     ----------
-    model : NumericModel
-        The model.
-    out : VirtualConstraints
-        Impact-invariant constraints (:func:`invariant_outputs`).
+    {model} {invariant_out}
     what : str
         The design, for the message (e.g. "step_angle=0.3, torso=0.3").
 
@@ -490,6 +481,7 @@ def periodic_state(model, out, what="these constraints"):
     return x[:model.dof], x[model.dof:]
 
 
+@docs.fill
 def hzd_torques(model, out, zd, zeta_minus=None):
     """Torques, accelerations and states along one step of the zero dynamics.
 
@@ -498,14 +490,10 @@ def hzd_torques(model, out, zd, zeta_minus=None):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    out : VirtualConstraints
-        The constraints.
+    {model} {out}
     zd : ZeroDynamics
         Their zero dynamics.
-    zeta_minus : float, optional
-        Pre-impact zeta of the previous step; default the fixed point.
+    {zeta_minus}
 
     Returns
     -------

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
+from .. import docs
 from ..errors import DesignError
 
 
@@ -28,17 +29,16 @@ def _col(v):
     return v if v.shape[1] == 1 else v.T
 
 
+@docs.fill
 def lie_derivative(h, f, x):
     """L_f h = (dh/dx) f  (2.98)-(2.100), for a scalar or a column of outputs.
 
     Parameters
     ----------
-    h : sympy.Expr or sympy.Matrix
-        Output(s): a scalar or a column.
+    {lie_h}
     f : sequence of sympy.Expr
         The vector field.
-    x : sequence of sympy.Symbol
-        The state variables.
+    {lie_x}
 
     Returns
     -------
@@ -49,17 +49,16 @@ def lie_derivative(h, f, x):
     return h.jacobian(_col(x)) * _col(f)
 
 
+@docs.fill
 def lie_derivative_k(h, f, x, k):
     """L_f^k h by the recursion (2.102); L_f^0 h = h.
 
     Parameters
     ----------
-    h : sympy.Expr or sympy.Matrix
-        Output(s): a scalar or a column.
+    {lie_h}
     f : sequence of sympy.Expr
         The vector field.
-    x : sequence of sympy.Symbol
-        The state variables.
+    {lie_x}
     k : int
         Order, >= 0.
 
@@ -74,19 +73,13 @@ def lie_derivative_k(h, f, x, k):
     return out
 
 
+@docs.fill
 def LgLf(h, f, g, x, k=1):
     """L_g L_f^k h = d(L_f^k h)/dx g  (2.101); k = 0 gives L_g h.
 
     Parameters
     ----------
-    h : sympy.Expr or sympy.Matrix
-        Output(s): a scalar or a column.
-    f : sequence of sympy.Expr
-        The drift vector field.
-    g : sympy.Matrix
-        The input vector fields, one column per input.
-    x : sequence of sympy.Symbol
-        The state variables.
+    {lie_h} {lie_f} {lie_g} {lie_x}
     k : int, optional
         Order of the drift derivative.
 
@@ -125,6 +118,7 @@ class RelativeDegree:
         return sum(self.r)
 
 
+@docs.fill
 def relative_degree(h, f, g, x, max_order=None):
     """Vector relative degree (fig. 2.5a).
 
@@ -133,14 +127,7 @@ def relative_degree(h, f, g, x, max_order=None):
 
     Parameters
     ----------
-    h : sympy.Expr or sympy.Matrix
-        Output(s): a scalar or a column.
-    f : sequence of sympy.Expr
-        The drift vector field.
-    g : sympy.Matrix
-        The input vector fields, one column per input.
-    x : sequence of sympy.Symbol
-        The state variables.
+    {lie_h} {lie_f} {lie_g} {lie_x}
     max_order : int, optional
         Most derivatives to try; default the state dimension.
 

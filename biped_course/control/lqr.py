@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import docs
 from ..errors import DesignError
 
 #: (2.133): z = [y1, y1', y2, y2'] with y1 the torso and y2 the swing leg
@@ -28,15 +29,13 @@ THESIS_K = np.array([[200.0, 20 * np.sqrt(2), 0.0, 0.0],
 THESIS_POLES = np.array([-59.9666, -59.1359, -10.1461, -2.0011])
 
 
+@docs.fill
 def weights(z_max, v_max):
     """Bryson's rule: Q = diag(1/z_max^2), R = diag(1/v_max^2)  (2.131).
 
     Parameters
     ----------
-    z_max : array_like
-        Largest acceptable value of each state of z (outputs [rad], rates [rad/s]).
-    v_max : array_like
-        Largest acceptable value of each input v [rad/s^2].
+    {bounds}
 
     Returns
     -------
@@ -172,6 +171,7 @@ def linear_replacement_numeric(r):
     return Az, Bz, Cz, np.zeros((m, m))
 
 
+@docs.fill
 def design(r, z_max, v_max, N=None):
     """LQR for the linear replacement of outputs with relative degrees r.
 
@@ -179,15 +179,13 @@ def design(r, z_max, v_max, N=None):
     ----------
     r : sequence of int
         Relative degrees of the outputs.
-    z_max, v_max : sequence of float
-        Bounds for Bryson's rule (2.131), one per state of z and one per input.
+    {bounds}
     N : array_like, optional
         Cross weight of the cost (2.128).
 
     Returns
     -------
     LQRResult
-        The design.
 
     Raises
     ------

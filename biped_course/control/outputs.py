@@ -24,6 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from .. import docs
 from ..errors import DesignError
 
 THESIS_REFS = {
@@ -60,6 +61,7 @@ class KernelForm:
     phase: np.ndarray
 
 
+@docs.fill
 class OutputFamily(ABC):
     """The interface of a family of outputs y = h(q) of relative degree 2.
 
@@ -121,15 +123,11 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        data : dict
-            Gait data, as :meth:`to_data` writes it.
-        dof : int
-            Number of links of the model.
+        {data} {dof}
 
         Returns
         -------
         OutputFamily
-            The outputs.
 
         Raises
         ------
@@ -156,21 +154,11 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
-        y : ndarray, shape (m,)
-            The outputs [rad].
-        dy : ndarray, shape (m,)
-            Their rates H dq [rad/s].
-        H : ndarray, shape (m, n)
-            The output Jacobian dy/dq.
-        curvature : ndarray, shape (m,)
-            (dH/dt) dq [rad/s^2].
+        {output_terms}
         """
 
     def y(self, q):
@@ -178,8 +166,7 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
@@ -194,8 +181,7 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
@@ -237,15 +223,11 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        data : dict
-            The data.
-        dof : int
-            Number of links of the model.
+        {data} {dof}
 
         Returns
         -------
         OutputFamily
-            The outputs.
         """
 
     @classmethod
@@ -255,13 +237,11 @@ class OutputFamily(ABC):
 
         Parameters
         ----------
-        dof : int
-            Number of links.
+        {dof}
 
         Returns
         -------
         OutputFamily
-            The outputs.
         """
 
     def kernel_form(self):
@@ -321,6 +301,8 @@ def _binomials(M):
                               for d in (M, M - 1, max(M - 2, 0)))
     return _BINOMIALS[M]
 
+
+@docs.fill
 @dataclass
 class VirtualConstraints(OutputFamily):
     """Bezier virtual constraints y = H0 q - h_d(theta).
@@ -391,8 +373,7 @@ class VirtualConstraints(OutputFamily):
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
@@ -406,8 +387,7 @@ class VirtualConstraints(OutputFamily):
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
@@ -422,61 +402,17 @@ class VirtualConstraints(OutputFamily):
         return b, d1 * k, d2 * k * k          # derivatives in theta
 
     def y(self, q):
-        """The outputs y(q) = H0 q - h_d(theta).
-
-        Parameters
-        ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-
-        Returns
-        -------
-        ndarray, shape (m,)
-            y [rad].
-        """
+        """The outputs y(q) = H0 q - h_d(theta) [rad]."""
         q = np.asarray(q, float)
         return self.H0 @ q - self._hd(q)[0]
 
     def H(self, q):
-        """dy/dq = H0 - h_d'(theta) c'.
-
-        Parameters
-        ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-
-        Returns
-        -------
-        ndarray, shape (m, n)
-            H(q).
-        """
+        """dy/dq = H0 - h_d'(theta) c'."""
         _, d1, _ = self._hd(np.asarray(q, float))
         return self.H0 - np.outer(d1, self.c)
 
     def evaluate(self, q, dq):
-        """Evaluate (y, dy, H, curvature), with dy = H dq.
-
-        The curvature (dH/dt) dq = -h_d''(theta) (c . dq)^2 is the part of y'' that
-        does not see qdd.
-
-        Parameters
-        ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
-
-        Returns
-        -------
-        y : ndarray, shape (m,)
-            The outputs [rad].
-        dy : ndarray, shape (m,)
-            Their rates H dq [rad/s].
-        H : ndarray, shape (m, n)
-            The output Jacobian dy/dq.
-        curvature : ndarray, shape (m,)
-            (dH/dt) dq [rad/s^2].
-        """
+        """(y, dy, H, curvature), with (dH/dt) dq = -h_d''(theta) (c . dq)^2."""
         q, dq = np.asarray(q, float), np.asarray(dq, float)
         k = 1.0 / (self.theta_end - self.theta_start)
         b, d1, d2 = bezier(self.alpha, (self.c @ q + self.theta0 - self.theta_start) * k)
@@ -485,18 +421,7 @@ class VirtualConstraints(OutputFamily):
         return self.H0 @ q - b, H @ dq, H, (-k * k * th_dot * th_dot) * d2
 
     def symbolic(self, q):
-        """y(q) as sympy expressions (for display and the Lie-derivative engine).
-
-        Parameters
-        ----------
-        q : sequence of sympy.Symbol
-            The coordinate symbols.
-
-        Returns
-        -------
-        sympy.Matrix, shape (m, 1)
-            The outputs.
-        """
+        """y(q) as sympy expressions, of the coordinate symbols q."""
         import sympy as sp
         q = sp.Matrix(q)
         H0 = sp.Matrix(self.H0.tolist()).applyfunc(sp.nsimplify)
@@ -528,26 +453,13 @@ class VirtualConstraints(OutputFamily):
         return VirtualConstraints(**kw)
 
     def kernel_form(self):
-        """These outputs as a :class:`KernelForm`.
-
-        Returns
-        -------
-        KernelForm
-            Contiguous copies of H0, alpha, c and the phase range.
-        """
+        """A :class:`KernelForm` of contiguous copies of H0, alpha, c and the phase."""
         return KernelForm(np.ascontiguousarray(self.H0), np.ascontiguousarray(self.alpha),
                           np.ascontiguousarray(self.c),
                           np.array([self.theta0, self.theta_start, self.theta_end], float))
 
     def to_data(self):
-        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back.
-
-        Returns
-        -------
-        dict
-            ``kind``, ``H0``, ``alpha``, ``c``, ``theta0``, ``theta_start``,
-            ``theta_end`` and ``names``.
-        """
+        """Plain data: ``kind``, ``H0``, ``alpha``, ``c``, ``theta*`` and ``names``."""
         return {"kind": self.kind, "H0": self.H0.tolist(), "alpha": self.alpha.tolist(),
                 "c": self.c.tolist(), "theta0": float(self.theta0),
                 "theta_start": float(self.theta_start), "theta_end": float(self.theta_end),
@@ -555,25 +467,7 @@ class VirtualConstraints(OutputFamily):
 
     @classmethod
     def from_data(cls, data, dof):
-        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model.
-
-        Parameters
-        ----------
-        data : dict
-            The data.
-        dof : int
-            Number of links of the model.
-
-        Returns
-        -------
-        VirtualConstraints
-            The outputs.
-
-        Raises
-        ------
-        DesignError
-            If the outputs are written for another dof, or do not fit together.
-        """
+        """The outputs :meth:`to_data` wrote; DesignError for another dof."""
         out = cls(np.array(data["H0"]), np.array(data["alpha"]), c=np.array(data["c"]),
                   theta0=data.get("theta0", 0.0), theta_start=data["theta_start"],
                   theta_end=data["theta_end"], names=data.get("names", []))
@@ -583,21 +477,11 @@ class VirtualConstraints(OutputFamily):
 
     @classmethod
     def default(cls, dof):
-        """The starting Bezier outputs of :func:`bezier_outputs`.
-
-        Parameters
-        ----------
-        dof : int
-            Number of links, 3 or 5.
-
-        Returns
-        -------
-        VirtualConstraints
-            The outputs.
-        """
+        """The starting Bezier outputs of :func:`bezier_outputs`."""
         return bezier_outputs(dof)
 
 
+@docs.fill
 class ThesisOutputs(VirtualConstraints):
     """The thesis's outputs h = H0 q - q_ref with constant references.
 
@@ -606,8 +490,7 @@ class ThesisOutputs(VirtualConstraints):
 
     Parameters
     ----------
-    dof : {3, 5}
-        Number of links.
+    {dof35}
     refs : dict, optional
         Overrides reference angles [rad] (names as in :data:`THESIS_REFS`).
 
@@ -642,73 +525,26 @@ class ThesisOutputs(VirtualConstraints):
         super().__init__(H0, alpha, names=names)
 
     def to_data(self):
-        """Plain data (JSON-able dict with ``kind``) that :meth:`load` turns back.
-
-        Returns
-        -------
-        dict
-            ``kind`` and ``refs`` (the reference angles).
-        """
+        """``kind`` and ``refs`` (the reference angles)."""
         return {"kind": self.kind, "refs": dict(self.refs)}
 
     @classmethod
     def from_data(cls, data, dof):
-        """The outputs that :meth:`to_data` wrote, for a dof-``dof`` model.
-
-        Parameters
-        ----------
-        data : dict
-            The data; ``refs`` is optional.
-        dof : {3, 5}
-            Number of links.
-
-        Returns
-        -------
-        ThesisOutputs
-            The outputs.
-        """
+        """The outputs :meth:`to_data` wrote (``refs`` optional)."""
         return cls(dof, data.get("refs"))
 
     @classmethod
     def default(cls, dof):
-        """The thesis's outputs with the references of :data:`THESIS_REFS`.
-
-        Parameters
-        ----------
-        dof : {3, 5}
-            Number of links.
-
-        Returns
-        -------
-        ThesisOutputs
-            The outputs.
-        """
+        """The thesis's outputs with the references of :data:`THESIS_REFS`."""
         return cls(dof)
 
 
 def thesis_outputs(dof, refs=None):
-    """The thesis's outputs: (2.113) for dof 3, (2.116) for dof 5 (shape coordinates).
-
-    Parameters
-    ----------
-    dof : {3, 5}
-        Number of links.
-    refs : dict, optional
-        Overrides the reference angles [rad].
-
-    Returns
-    -------
-    ThesisOutputs
-        The outputs.
-
-    Raises
-    ------
-    DesignError
-        For a dof other than 3 or 5, or an unknown reference name.
-    """
+    """The thesis's outputs, (2.113) for dof 3, (2.116) for dof 5: :class:`ThesisOutputs`."""
     return ThesisOutputs(dof, refs)
 
 
+@docs.fill
 def bezier_outputs(dof, step_angle=0.25, torso=0.1, degree=4, knee=0.35):
     """A starting point for walking gaits with Bezier virtual constraints.
 
@@ -724,8 +560,7 @@ def bezier_outputs(dof, step_angle=0.25, torso=0.1, degree=4, knee=0.35):
 
     Parameters
     ----------
-    dof : {3, 5}
-        Number of links.
+    {dof35}
     step_angle : float, optional
         Half the range of the phase variable over a step [rad].
     torso : float, optional
@@ -738,7 +573,6 @@ def bezier_outputs(dof, step_angle=0.25, torso=0.1, degree=4, knee=0.35):
     Returns
     -------
     VirtualConstraints
-        The outputs.
 
     Raises
     ------

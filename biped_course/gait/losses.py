@@ -20,10 +20,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import docs
 from ..errors import WalkerError
 from .registry import build
 
 
+@docs.fill
 def motor_power(res):
     """The mechanical power of each motor along a walk, u_i (B' qd)_i.
 
@@ -32,8 +34,7 @@ def motor_power(res):
 
     Parameters
     ----------
-    res : WalkResult
-        A walk.
+    {res}
 
     Returns
     -------
@@ -44,6 +45,7 @@ def motor_power(res):
     return res.u * (res.dq @ B)
 
 
+@docs.fill
 def cost_of_transport(res):
     """Cost of transport of a walk: positive motor work per weight and distance.
 
@@ -54,8 +56,8 @@ def cost_of_transport(res):
 
     Parameters
     ----------
-    res : WalkResult
-        A walk with at least one completed step.
+    {res}
+        With at least one completed step.
 
     Returns
     -------
@@ -76,13 +78,13 @@ def cost_of_transport(res):
     return work / (model.total_mass * model.params["g"] * d)
 
 
+@docs.fill
 def peak_torque(res):
     """The largest absolute motor torque of a walk.
 
     Parameters
     ----------
-    res : WalkResult
-        A walk.
+    {res}
 
     Returns
     -------
@@ -92,21 +94,20 @@ def peak_torque(res):
     return float(np.abs(res.u).max()) if res.u.size else 0.0
 
 
+@docs.fill
 def damping_walk(name, b, steps=10, mismatch=False, **kw):
     """Walk a registered gait with every joint damped by b.
 
     Parameters
     ----------
-    name : str
-        A registered walker name.
+    {walker}
     b : float
         The damping coefficient of every joint [N m s/rad].
     steps : int, optional
         The most steps to walk.
     mismatch : bool, optional
         The controller keeps the lossless model; only the plant is damped.
-    **kw
-        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+    {walk_kw}
 
     Returns
     -------
@@ -122,6 +123,7 @@ def damping_walk(name, b, steps=10, mismatch=False, **kw):
     return w.walk(steps, w.gait["q0"], w.gait["dq0"], **kw)
 
 
+@docs.fill
 def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw):
     """The largest joint damping at which a gait still walks ``steps`` steps.
 
@@ -131,8 +133,7 @@ def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw)
 
     Parameters
     ----------
-    name : str
-        A registered walker name.
+    {walker}
     steps : int, optional
         The steps the gait must walk.
     b_max : float, optional
@@ -141,8 +142,7 @@ def largest_damping(name, steps=100, b_max=10.0, tol=None, mismatch=False, **kw)
         Width of the final bracket [N m s/rad]; default b_max / 64.
     mismatch : bool, optional
         The controller keeps the lossless model (see :func:`damping_walk`).
-    **kw
-        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+    {walk_kw}
 
     Returns
     -------
@@ -195,24 +195,21 @@ def _sweep_case(name, b, steps, mismatch, kw):
             "steps": res.n_steps, "walked": bool(res.outcome.ok and res.n_steps >= steps)}
 
 
+@docs.fill
 def damping_sweep(name, bs, steps=20, mismatch=False, executor=None, **kw):
     """Walk a gait at several joint dampings: cost of transport, peak torque, tracking.
 
     Parameters
     ----------
-    name : str
-        A registered walker name.
+    {walker}
     bs : sequence of float
         The damping coefficients to walk [N m s/rad].
     steps : int, optional
         The steps of each walk.
     mismatch : bool, optional
         The controller keeps the lossless model (see :func:`damping_walk`).
-    executor : None, "serial", int, Executor or dask Client, optional
-        Where the walks run (:func:`~biped_course.sim.sweep.resolve_executor`);
-        default: a process pool over the local cores.
-    **kw
-        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+    {executor}
+    {walk_kw}
 
     Returns
     -------
@@ -233,6 +230,7 @@ def _limit_case(name, steps, b_max, tol, mismatch, kw):
     return largest_damping(name, steps, b_max, tol, mismatch=mismatch, **kw)
 
 
+@docs.fill
 def damping_limits(names, steps=100, b_max=10.0, tol=None, tol_mismatch=None,
                    executor=None, **kw):
     """:func:`largest_damping` of several gaits, the damping known or not, side by side.
@@ -249,13 +247,10 @@ def damping_limits(names, steps=100, b_max=10.0, tol=None, tol_mismatch=None,
     tol_mismatch : float, optional
         The final bracket of the searches with the lossless controller; ``tol`` by
         default.
-    executor : None, "serial", int, Executor or dask Client, optional
-        Where the searches run (:func:`~biped_course.sim.sweep.resolve_executor`);
-        default: a process pool over the local cores.  Each search is serial (a
-        bisection), so up to ``2 * len(names)`` run at once; the results are those of
-        the serial run.
-    **kw
-        Further arguments of :meth:`~biped_course.sim.walker.Walker.walk`.
+    {executor}
+        Each search is serial (a bisection), so up to ``2 * len(names)`` run at
+        once; the results are those of the serial run.
+    {walk_kw}
 
     Returns
     -------

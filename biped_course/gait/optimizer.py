@@ -30,6 +30,7 @@ import time
 
 import numpy as np
 
+from .. import docs
 from ..control import hzd
 from ..errors import DesignError, WalkerError
 from ..model.forces import ground_reaction
@@ -66,20 +67,19 @@ def pack(out):
     Returns
     -------
     ndarray
-        The vector.
     """
     a = out.theta_end - PI
     t = out.alpha[_torso_row(out.n), -1]
     return np.r_[a, t, out.alpha[:, 2:-1].ravel()]
 
 
+@docs.fill
 def unpack(model, template, x):
     """Invariant constraints from a decision vector (see :func:`pack`).
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
+    {model}
     template : VirtualConstraints
         Gives H0, c, theta0, names and the Bezier degree.
     x : array_like
@@ -111,15 +111,13 @@ def _foot_min(model, out, window, points=33):
     return float(min(model.swing_foot(qk)[1] for qk in q))
 
 
+@docs.fill
 def evaluate_gait(model, out, samples=65, limits=None):
     """Everything the optimization asks of one set of invariant constraints.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    out : VirtualConstraints
-        Impact-invariant constraints.
+    {model} {invariant_out}
     samples : int, optional
         Grid points over a step.
     limits : dict, optional

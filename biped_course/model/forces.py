@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import docs
 from ..errors import ModelError
 
 
@@ -42,6 +43,7 @@ def _states(model, *vs):
     return out
 
 
+@docs.fill
 def ground_reaction(model, q, dq, ddq, eps=1e-6):
     """The stance-foot force from the extended model (the pin's Lagrange multiplier).
 
@@ -56,10 +58,8 @@ def ground_reaction(model, q, dq, ddq, eps=1e-6):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    q, dq, ddq : array_like, shape (n,)
-        Pose [rad], velocities [rad/s] and accelerations [rad/s^2] of the swing phase.
+    {model} {q} {dq} {ddq}
+        The state is one of the swing phase.
     eps : float, optional
         Step of the central difference for d/dt D_I [s].
 
@@ -68,10 +68,7 @@ def ground_reaction(model, q, dq, ddq, eps=1e-6):
     ndarray, shape (2,)
         [F_x, F_y] [N], the ground on the stance foot.
 
-    Raises
-    ------
-    ModelError
-        For a state of the wrong length or with NaN or inf in it.
+    {raises_state}
     """
     q, dq, ddq = _states(model, q, dq, ddq)
     n = model.dof
@@ -82,15 +79,13 @@ def ground_reaction(model, q, dq, ddq, eps=1e-6):
     return rows @ ddq + dD @ dq + _weight(model)
 
 
+@docs.fill
 def linear_momentum(model, q, dq, base_velocity=(0.0, 0.0)):
     """The robot's linear momentum P = sum_i m_i dc_i/dt.
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    q, dq : array_like, shape (n,)
-        Pose [rad] and velocities [rad/s].
+    {model} {q} {dq}
     base_velocity : array_like, shape (2,), optional
         Velocity of the stance foot [m/s] (the last two entries of dq_I of the
         extended model; zero while it is pinned).
@@ -100,10 +95,7 @@ def linear_momentum(model, q, dq, base_velocity=(0.0, 0.0)):
     ndarray, shape (2,)
         P [kg m/s]; the impact impulse (2.66) is its jump, P+ - P-.
 
-    Raises
-    ------
-    ModelError
-        For a state of the wrong length or with NaN or inf in it.
+    {raises_state}
     """
     q, dq = _states(model, q, dq)
     v = np.asarray(model.kin.com_velocity(q.tolist(), dq.tolist(), model.p), float)
@@ -125,6 +117,7 @@ def _batch(model, q, dq, ddq):
     return out
 
 
+@docs.fill
 def ground_reaction_momentum(model, q, dq, ddq):
     """The stance-foot force from the total momentum balance F = dP/dt + [0, m g].
 
@@ -139,8 +132,7 @@ def ground_reaction_momentum(model, q, dq, ddq):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
+    {model}
     q, dq, ddq : array_like, shape (n,) or (N, n)
         Pose [rad], velocities [rad/s] and accelerations [rad/s^2], one row a state.
 
@@ -166,6 +158,7 @@ def ground_reaction_momentum(model, q, dq, ddq):
     return F[0] if single else F
 
 
+@docs.fill
 def accelerations(model, q, dq, u=None):
     """qdd = D^-1 (B u - h) (2.50) for many states at once.
 
@@ -175,8 +168,7 @@ def accelerations(model, q, dq, u=None):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
+    {model}
     q, dq : array_like, shape (N, n)
         Poses [rad] and velocities [rad/s], one row a state.
     u : array_like, shape (N, n_inputs), optional
@@ -209,6 +201,7 @@ def accelerations(model, q, dq, u=None):
     return np.linalg.solve(D, rhs[..., None])[..., 0]
 
 
+@docs.fill
 def static_torques(model, q, tol=1e-9):
     """The torques that hold the robot still at pose q: B u = G(q).
 
@@ -219,10 +212,7 @@ def static_torques(model, q, tol=1e-9):
 
     Parameters
     ----------
-    model : NumericModel
-        The compiled model.
-    q : array_like, shape (n,)
-        The pose [rad].
+    {model} {q}
     tol : float, optional
         The largest residual |B u - G| accepted, relative to |G|.
 

@@ -9,11 +9,13 @@ the one module of the model layer that knows both sides: :mod:`.symbolic` (sympy
 """
 from __future__ import annotations
 
+from .. import docs
 from . import cache, shipped
 from .checks import check_convention, check_dof
 from .numeric import PARTS, NumericModel
 
 
+@docs.fill
 def ensure_generated(dof, coords, convention, losses=False):
     """Load the generated modules of a model, generating them first if missing.
 
@@ -23,14 +25,7 @@ def ensure_generated(dof, coords, convention, losses=False):
 
     Parameters
     ----------
-    dof : int
-        Number of links.
-    coords : {"shape", "relative"}
-        Coordinates of the model.
-    convention : {"physical", "thesis"}
-        Model convention.
-    losses : bool, optional
-        The model with joint damping.
+    {dof} {coords} {convention} {losses}
 
     Returns
     -------
@@ -53,13 +48,13 @@ def ensure_generated(dof, coords, convention, losses=False):
     return cache.cached_modules(key, PARTS, sources)
 
 
+@docs.fill
 def derived_sources(dof, coords="shape", convention="physical", losses=False):
     """Derive a model with sympy and generate its modules' sources.
 
     Parameters
     ----------
-    dof, coords, convention, losses
-        The model, as for :func:`ensure_generated`.
+    {dof} {coords} {convention} {losses}
 
     Returns
     -------
@@ -100,6 +95,7 @@ def write_shipped(folder=None):
     return shipped.write_shipped_sources(models, folder)
 
 
+@docs.fill
 def numeric_model(dof, params=None, coords="shape", convention="physical", losses=False):
     """The compiled model of a dof with a parameter set.
 
@@ -108,17 +104,9 @@ def numeric_model(dof, params=None, coords="shape", convention="physical", losse
     dof : int
         3 or 5 for the thesis's walkers; any odd dof >= 3 in shape coordinates, any
         dof >= 2 in relative coordinates.
-    params : dict, optional
-        Link parameters (l_i, m_i, J_i, c_i, g); None takes the default preset of the
-        dof and convention (:func:`~biped_course.model.presets.default_params`).
-    coords : {"shape", "relative"}
-        Shape coordinates (2.22)-(2.24) or the DH relative chain (2.15)-(2.21).
-    convention : {"physical", "thesis"}
-        The rigid-body model, or the one that reproduces the thesis's printed
-        matrices (errata 1 and 6).
-    losses : bool, optional
-        The model with joint damping b1.. (default 0) on the hips and knees
-        (:func:`~biped_course.model.symbolic.derive`).
+    {params}
+        Link parameters l_i, m_i, J_i, c_i, g (and b_j with losses).
+    {coords} {convention} {losses}
 
     Returns
     -------

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from .. import docs
 from ..errors import ModelError
 from .impact import solve_impact
 from .presets import default_params
@@ -153,6 +154,7 @@ def as_state(x, n, name, what=None):
     return a
 
 
+@docs.fill
 class NumericModel:
     """A compiled model with one parameter set.
 
@@ -169,8 +171,7 @@ class NumericModel:
     modules : dict
         The generated modules, part name ("dynamics", "kinematics", "impact") ->
         module.
-    params : dict, optional
-        Parameter set; None takes the default preset of the dof and convention.
+    {params}
 
     Raises
     ------
@@ -263,24 +264,18 @@ class NumericModel:
         """Rayleigh dissipation R = 1/2 qd_j' diag(b) qd_j, qd_j = S qd.
 
         Half the power the joint damping takes out of the robot: dE/dt = -2R with no
-        input.  Zero for a model without losses.
+        input.  Zero for a model without losses; it does not depend on q.
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad] (R does not depend on them).
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         float
             R [W].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         self._q(q)
         dq = self._dq(dq)
@@ -291,18 +286,14 @@ class NumericModel:
 
         Parameters
         ----------
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {dq}
 
         Returns
         -------
         ndarray, shape (n_joints,)
             The joint rates [rad/s], in the order of :attr:`joint_names`.
 
-        Raises
-        ------
-        ModelError
-            For a vector of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.S @ self._dq(dq)
 
@@ -318,18 +309,13 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (n, n)
-            D(q).
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.dyn.D(self._q(q).tolist(), self.p)
 
@@ -338,20 +324,13 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         ndarray, shape (n, n)
-            C(q, dq).
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.dyn.C(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
@@ -360,18 +339,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (n,)
             G(q) [N m].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.dyn.G(self._q(q).tolist(), self.p)
 
@@ -380,20 +355,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         ndarray, shape (n,)
             h [N m].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.dyn.h(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
@@ -402,22 +371,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
-        u : array_like, shape (n_inputs,), optional
-            Joint torques [N m]; None means no input.
+        {q} {dq} {u}
 
         Returns
         -------
         ndarray, shape (n,)
             Joint accelerations [rad/s^2].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         q, dq = self._q(q).tolist(), self._dq(dq).tolist()
         rhs = -self.dyn.h(q, dq, self.p)
@@ -432,20 +393,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         float
             Ek + Ep [J].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         Ek, Ep = self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
         return Ek + Ep
@@ -455,20 +410,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         Ek, Ep : float
             Kinetic and potential energy [J].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.dyn.energy(self._q(q).tolist(), self._dq(dq).tolist(), self.p)
 
@@ -477,18 +426,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (n+1, 2)
             One row [x, y] per point [m].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.kin.positions(self._q(q).tolist(), self.p)
 
@@ -497,18 +442,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (n, 2)
             One row [x, y] per link [m].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.kin.com(self._q(q).tolist(), self.p)
 
@@ -517,18 +458,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (2,)
             [x, y] [m].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.kin.cog(self._q(q).tolist(), self.p)
 
@@ -537,18 +474,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (2,)
             [x, y] [m], stance foot at the origin.
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.positions(q)[self.swing_foot_index]
 
@@ -557,18 +490,13 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (n+2, n+2)
-            D_I at q.
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.imp.Di(self._q(q).tolist(), self.p)
 
@@ -577,18 +505,13 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
+        {q}
 
         Returns
         -------
         ndarray, shape (2, n+2)
-            The Jacobian at q.
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         return self.imp.J_end(self._q(q).tolist(), self.p)
 
@@ -597,20 +520,14 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,), optional
-            Joint velocities [rad/s].
+        {q} {dq}
 
         Returns
         -------
         ndarray or tuple of ndarray
             q+ alone when ``dq`` is None, else (q+, dq+).
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         qn = self.Q @ self._q(q) + self.Pi
         return qn if dq is None else (qn, self.Q @ self._dq(dq))
@@ -623,10 +540,8 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Pre-impact joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Pre-impact joint velocities [rad/s].
+        {q} {dq}
+            The pre-impact state.
 
         Returns
         -------
@@ -651,10 +566,7 @@ class NumericModel:
 
         Parameters
         ----------
-        q : array_like, shape (n,)
-            Joint coordinates [rad].
-        dq : array_like, shape (n,)
-            Joint velocities [rad/s].
+        {q} {dq}
         about : array_like, shape (2,), optional
             The fixed point [m].
         base_velocity : array_like, shape (2,), optional
@@ -665,10 +577,7 @@ class NumericModel:
         float
             The angular momentum [kg m^2/s].
 
-        Raises
-        ------
-        ModelError
-            For a state of the wrong length or with NaN or inf in it.
+        {raises_state}
         """
         q, dq = self._q(q).tolist(), self._dq(dq).tolist()
         r = self.kin.com(q, self.p) - np.asarray(about, float)

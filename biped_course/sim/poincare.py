@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import docs
 from ..errors import ConvergenceError, NoImpactError, SimulationError
 from .hybrid import jacobian
 
@@ -91,11 +92,10 @@ def section_eigenvalues(J, rank_tol=1e-7):
     return np.linalg.eigvals(Ur.T @ J @ Ur)
 
 
+@docs.fill
 def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
     """Period-one fixed point of ``system``'s return map, by Newton on P(x) - x.
 
-    ``system``: any :class:`~biped_course.sim.hybrid.HybridSystem`; ``x0``: a guess of the
-    post-impact state.  ``phase_kw`` go to the integrator (method, Ts, rtol, atol).
     Parameters
     ----------
     system : HybridSystem
@@ -108,8 +108,7 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
         Most Newton iterations.
     eps : float, optional
         Relative finite-difference step of the Jacobian.
-    **phase_kw
-        Integrator settings (method, Ts, rtol, atol).
+    {phase_kw}
 
     Returns
     -------
@@ -148,6 +147,7 @@ def fixed_point(system, x0, tol=1e-10, max_iter=30, eps=1e-6, **phase_kw):
                       eps, it, res, sl)
 
 
+@docs.fill
 def iterate(system, x0, steps, **phase_kw):
     """The sequence x_0, P(x_0), P^2(x_0), ... of post-impact states.
 
@@ -161,8 +161,7 @@ def iterate(system, x0, steps, **phase_kw):
         Initial post-impact state.
     steps : int
         Most steps.
-    **phase_kw
-        Integrator settings (method, Ts, rtol, atol).
+    {phase_kw}
 
     Returns
     -------
@@ -186,6 +185,7 @@ def _basin_case(system_factory, x, steps, tol, x_star, phase_kw):
     return bool(len(xs) - 1 == steps and float(np.abs(xs[-1] - x_star).max()) < tol)
 
 
+@docs.fill
 def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
           processes=None, executor=None, progress=None, **phase_kw):
     """Basin of attraction on a grid of perturbations x* + a1 d1 + a2 d2.
@@ -213,13 +213,10 @@ def basin(system_factory, x_star, directions, amplitudes, steps=20, tol=1e-3,
     processes : int, optional
         Local worker processes (1: this process); kept for older calls, ``executor``
         says the same and more.
-    executor : None, "serial", int, Executor or dask Client, optional
-        Where to run (:func:`~biped_course.sim.sweep.resolve_executor`); default the
-        local cores.
+    {executor}
     progress : bool, optional
         A progress bar (default: for grids of more than 20 cells).
-    **phase_kw
-        Integrator settings (method, Ts, rtol, atol).
+    {phase_kw}
 
     Returns
     -------

@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .. import docs
 from ..errors import ModelError, NoImpactError
 from .hybrid import HybridSystem
 
@@ -91,6 +92,7 @@ def _check(alpha, gamma, l=1.0, g=9.81, m=1.0):
     return a, s, vals["l"], vals["g"], vals["m"]
 
 
+@docs.fill
 def rimless_wheel(alpha=DEFAULTS["alpha"], gamma=DEFAULTS["gamma"], l=1.0, m=1.0, g=9.81,
                   spokes=None):
     """The rimless wheel as a :class:`~biped_course.sim.hybrid.HybridSystem`.
@@ -106,16 +108,7 @@ def rimless_wheel(alpha=DEFAULTS["alpha"], gamma=DEFAULTS["gamma"], l=1.0, m=1.0
 
     Parameters
     ----------
-    alpha : float, optional
-        Half the angle between neighbouring spokes [rad], in (0, pi/2).
-    gamma : float, optional
-        Slope [rad], in [0, alpha).
-    l : float, optional
-        Spoke length [m].
-    m : float, optional
-        Hub mass [kg] (the motion does not depend on it; the energies do).
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel_alpha} {wheel_gamma} {wheel_l} {wheel_m} {wheel_g}
     spokes : int, optional
         Number of spokes; when given it sets alpha = pi / spokes instead.
 
@@ -125,11 +118,8 @@ def rimless_wheel(alpha=DEFAULTS["alpha"], gamma=DEFAULTS["gamma"], l=1.0, m=1.0
         Named "rimless wheel", dim 2, with ``step_length`` = 2 l sin(alpha), and the
         parameters as attributes ``alpha``, ``gamma``, ``l``, ``m``, ``g``.
 
-    Raises
-    ------
-    ModelError
-        For a mass, length or gravity that is not positive, fewer than 3 spokes, alpha
-        outside (0, pi/2) or a slope outside [0, alpha).
+    {wheel_raises}
+        Also for fewer than 3 spokes.
     """
     if spokes is not None:
         alpha = half_angle(spokes)
@@ -159,30 +149,26 @@ def rimless_wheel(alpha=DEFAULTS["alpha"], gamma=DEFAULTS["gamma"], l=1.0, m=1.0
     return hs
 
 
+@docs.fill
 def section_angle(alpha, gamma):
     """The stance angle just after a collision, theta+ = gamma - alpha (the section).
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
+    {wheel_alpha} {wheel_gamma}
 
     Returns
     -------
     float
         theta+ [rad] (negative: the hub is behind the new contact point).
 
-    Raises
-    ------
-    ModelError
-        For alpha outside (0, pi/2) or a slope outside [0, alpha).
+    {wheel_raises}
     """
     a, s, *_ = _check(alpha, gamma)
     return s - a
 
 
+@docs.fill
 def energy_gain(alpha, gamma, l=1.0, g=9.81):
     """omega-^2 - omega+^2 over one stance phase: (4 g / l) sin(alpha) sin(gamma).
 
@@ -191,29 +177,20 @@ def energy_gain(alpha, gamma, l=1.0, g=9.81):
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
     float
         The gain in squared angular velocity [rad^2/s^2].
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, s, l, g, _ = _check(alpha, gamma, l, g)
     return 4 * g / l * np.sin(a) * np.sin(s)
 
 
+@docs.fill
 def minimum_speed(alpha, gamma, l=1.0, g=9.81):
     """The least post-impact rate that carries the hub over the top of the spoke.
 
@@ -223,29 +200,20 @@ def minimum_speed(alpha, gamma, l=1.0, g=9.81):
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
     float
         omega_min [rad/s].
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, s, l, g, _ = _check(alpha, gamma, l, g)
     return float(np.sqrt(2 * g / l * (1 - np.cos(a - s))))
 
 
+@docs.fill
 def return_map(omega, alpha, gamma, l=1.0, g=9.81):
     """The closed-form return map on the post-impact rate: omega_(k+1) = P(omega_k).
 
@@ -257,14 +225,7 @@ def return_map(omega, alpha, gamma, l=1.0, g=9.81):
     ----------
     omega : float or array_like
         Post-impact rate(s) omega_k [rad/s].
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
@@ -275,10 +236,7 @@ def return_map(omega, alpha, gamma, l=1.0, g=9.81):
         alpha >= pi/4, cos(2 alpha) <= 0 and the collision stops or reverses the wheel:
         the value returned is then <= 0, itself outside the map's domain.)
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, s, l, g, _ = _check(alpha, gamma, l, g)
     w = np.asarray(omega, float)
@@ -289,6 +247,7 @@ def return_map(omega, alpha, gamma, l=1.0, g=9.81):
     return float(out) if out.ndim == 0 else out
 
 
+@docs.fill
 def map_slope(omega, alpha, gamma, l=1.0, g=9.81):
     """dP/domega = cos(2 alpha) omega / sqrt(omega^2 + (4 g / l) sin(alpha) sin(gamma)).
 
@@ -296,14 +255,7 @@ def map_slope(omega, alpha, gamma, l=1.0, g=9.81):
     ----------
     omega : float or array_like
         Post-impact rate(s) [rad/s].
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
@@ -311,10 +263,7 @@ def map_slope(omega, alpha, gamma, l=1.0, g=9.81):
         The slope of the map (dimensionless); NaN where the map is not defined
         (see :func:`return_map`).
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, s, l, g, _ = _check(alpha, gamma, l, g)
     w = np.asarray(omega, float)
@@ -325,6 +274,7 @@ def map_slope(omega, alpha, gamma, l=1.0, g=9.81):
     return float(out) if out.ndim == 0 else out
 
 
+@docs.fill
 def fixed_point(alpha, gamma, l=1.0, g=9.81):
     """The rolling gait: omega* = cot(2 alpha) sqrt((4 g / l) sin(alpha) sin(gamma)).
 
@@ -335,24 +285,14 @@ def fixed_point(alpha, gamma, l=1.0, g=9.81):
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
     float
         omega* [rad/s], the post-impact rate of the period-one rolling gait.
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     NoImpactError
         When no rolling gait exists, with the reason: alpha >= pi/4 (the collision
         stops or reverses the wheel), gamma = 0 (no energy comes in), or omega* below
@@ -377,6 +317,7 @@ def fixed_point(alpha, gamma, l=1.0, g=9.81):
     return w
 
 
+@docs.fill
 def fixed_point_slope(alpha, gamma, l=1.0, g=9.81):
     """The slope of the return map at its fixed point: P'(omega*) = cos^2(2 alpha).
 
@@ -385,24 +326,14 @@ def fixed_point_slope(alpha, gamma, l=1.0, g=9.81):
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
     float
         P'(omega*), the only eigenvalue of the return map on the section.
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     NoImpactError
         When no rolling gait exists (see :func:`fixed_point`).
     """
@@ -410,6 +341,7 @@ def fixed_point_slope(alpha, gamma, l=1.0, g=9.81):
     return float(np.cos(2 * alpha) ** 2)
 
 
+@docs.fill
 def step_time(omega, alpha, gamma, l=1.0, g=9.81):
     """The duration of one stance phase started at the post-impact rate ``omega``.
 
@@ -421,24 +353,14 @@ def step_time(omega, alpha, gamma, l=1.0, g=9.81):
     ----------
     omega : float
         Post-impact rate [rad/s], above :func:`minimum_speed`.
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel}
 
     Returns
     -------
     float
         The step time [s].
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     NoImpactError
         If ``omega`` is not above the minimum speed (the step never ends).
     """
@@ -455,6 +377,7 @@ def step_time(omega, alpha, gamma, l=1.0, g=9.81):
     return float(T)
 
 
+@docs.fill
 def collision_loss(omega_minus, alpha, l=1.0, m=1.0):
     """Kinetic energy a collision takes: 1/2 m l^2 omega-^2 sin^2(2 alpha).
 
@@ -462,22 +385,14 @@ def collision_loss(omega_minus, alpha, l=1.0, m=1.0):
     ----------
     omega_minus : float or array_like
         Pre-impact rate [rad/s].
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    l : float, optional
-        Spoke length [m].
-    m : float, optional
-        Hub mass [kg].
+    {wheel_alpha} {wheel_l} {wheel_m}
 
     Returns
     -------
     float or ndarray
         The energy lost [J].
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, _, l, _, m = _check(alpha, 0.0, l, 9.81, m)
     w = np.asarray(omega_minus, float)
@@ -485,31 +400,20 @@ def collision_loss(omega_minus, alpha, l=1.0, m=1.0):
     return float(out) if out.ndim == 0 else out
 
 
+@docs.fill
 def potential_per_step(alpha, gamma, l=1.0, m=1.0, g=9.81):
     """Potential energy released by one step: the hub drops 2 l sin(alpha) sin(gamma).
 
     Parameters
     ----------
-    alpha : float
-        Half the angle between neighbouring spokes [rad].
-    gamma : float
-        Slope [rad].
-    l : float, optional
-        Spoke length [m].
-    m : float, optional
-        Hub mass [kg].
-    g : float, optional
-        Gravity [m/s^2].
+    {wheel_alpha} {wheel_gamma} {wheel_l} {wheel_m} {wheel_g}
 
     Returns
     -------
     float
         m g 2 l sin(alpha) sin(gamma) [J].
 
-    Raises
-    ------
-    ModelError
-        For bad parameters (see :func:`rimless_wheel`).
+    {wheel_raises}
     """
     a, s, l, g, m = _check(alpha, gamma, l, g, m)
     return float(2 * m * g * l * np.sin(a) * np.sin(s))
