@@ -136,12 +136,12 @@ def check_impact_map(fn, cases=None):
             return bad
         r = model.impact(q, dq)
         if np.allclose(F, -r.F, atol=1e-8) and not np.allclose(F, r.F, atol=1e-8):
-            return _report(False, f"F has the wrong sign ({where}): (2.66) has -E2' in the "
+            return _report(False, f"F has the wrong sign ({where}): (2.66) has -J' in the "
                                   "top right block, so the ground pushes up, F_y > 0")
         if not np.allclose(F, r.F, rtol=1e-8, atol=1e-8):
             return _report(False, f"F = {np.round(F, 4)} N s, expected {np.round(r.F, 4)} "
-                                  f"({where}): solve [[D_e, -E2'], [E2, 0]] [dq_e+; F] = "
-                                  "[D_e [dq; 0; 0]; 0]")
+                                  f"({where}): solve [[D_I, -J'], [J, 0]] [dq_I+; F] = "
+                                  "[D_I [dq; 0; 0]; 0]")
         if not _angles_equal(q_plus, r.q, 1e-8):
             if _angles_equal(q_plus, q, 1e-8):
                 return _report(False, f"q_plus is the old pose: relabel it, Q q + Pi ({where})")
