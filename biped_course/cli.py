@@ -262,7 +262,8 @@ def main(argv=None):
         The exit status: 0 on success; 1 when the operating system refused (a path
         that cannot be written, a full disk), with one line naming the path and the
         cause; 2 when the input or the robot is at fault; 130 when interrupted
-        (Ctrl-C), after printing what was done so far.
+        (Ctrl-C) and 143 on SIGTERM, after printing what was done so far.  Under
+        ``--json`` an error is also one JSON object on stdout, ``error`` and ``status``.
     """
     import signal
     argv = sys.argv[1:] if argv is None else list(argv)
