@@ -709,28 +709,39 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
             say(f"{names[p.href]}: {s:.1f} s")
     else:
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+        from .sim.interrupts import Interrupts
         ctx = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx,
                                    initializer=_quiet_worker)
-        try:
-            futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
-            for fut in as_completed(futures):
-                p = futures[fut]
-                try:
-                    text, s = fut.result()
-                except Exception as exc:        # noqa: BLE001  (a worker that died, too)
-                    failures.append(str(exc) if isinstance(exc, SiteError) else
-                                    f"{names[p.href]}: {type(exc).__name__}: {exc}")
-                    say(f"FAILED {names[p.href]}")
-                    continue
-                write_page(p, nbformat.reads(text, as_version=4))
-                seconds[p.href] = s
-                say(f"{names[p.href]}: {s:.1f} s")
-        except BaseException:           # Ctrl-C, SIGTERM: stop the workers, keep the pages
-            _stop_workers(pool)
-            raise
-        else:
+        # Ctrl-C and SIGTERM are held while the pool's machinery runs (an interrupt inside
+        # it can leave a lock taken, and the shutdown waiting on it for ever): the loop
+        # sees the signal, stops the workers, and the signal is delivered after
+        with Interrupts() as irq:
+            try:
+                with irq.held():
+                    futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
+                    pending = set(futures)
+                    while pending and not irq.seen:
+                        done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
+                        for fut in done:
+                            p = futures[fut]
+                            try:
+                                text, s = fut.result()
+                            except Exception as exc:   # noqa: BLE001 (a worker that died, too)
+                                failures.append(str(exc) if isinstance(exc, SiteError) else
+                                                f"{names[p.href]}: {type(exc).__name__}: {exc}")
+                                say(f"FAILED {names[p.href]}")
+                                continue
+                            write_page(p, nbformat.reads(text, as_version=4))
+                            seconds[p.href] = s
+                            say(f"{names[p.href]}: {s:.1f} s")
+                    if irq.seen:
+                        _stop_workers(pool)
+            except BaseException:       # the signal, delivered: the pages written are kept
+                _stop_workers(pool)
+                raise
             pool.shutdown()
     if failures:
         order = {names[p.href]: k for k, p in enumerate(pages)}
