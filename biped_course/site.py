@@ -382,46 +382,6 @@ def solution_page(path):
     return nb
 
 
-def _quiet_worker():
-    """A pool worker: it ignores Ctrl-C (the parent decides), ends on SIGTERM by
-    unwinding (so that its notebook's kernel is shut down on the way out), and writes
-    nothing to the terminal, nor do its kernels (a notebook that fails comes back to the
-    parent as a :class:`SiteError`).  It leads a session of its own, so a Ctrl-C at the
-    terminal reaches the parent alone, not the worker nor its kernel."""
-    import signal
-
-    def stop(signum, frame):
-        raise SystemExit(128 + signum)
-    os.setsid()
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, stop)
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, 2)
-    os.close(devnull)
-
-
-def _stop_workers(pool):
-    """Cancel what has not started and end the notebooks running, without tracebacks."""
-    import signal
-    procs = list((getattr(pool, "_processes", None) or {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
-    for proc in procs:
-        if proc.is_alive():
-            os.kill(proc.pid, signal.SIGTERM)     # unwinds: its kernel is shut down
-    for proc in procs:
-        proc.join(5)
-        if proc.is_alive():                       # unwound, but the pool loop caught it
-            proc.kill()
-            proc.join()
-
-
-def _execute_job(path, fast, timeout, allow_errors, name):
-    """Worker of the process pool: the executed notebook as JSON text (picklable)."""
-    import nbformat
-    nb, seconds = execute_notebook(path, fast, timeout, allow_errors, name)
-    return nbformat.writes(nb), seconds
-
-
 # ---------------------------------------------------------------------------------------
 # widgets: what a static page can show of them
 # ---------------------------------------------------------------------------------------
@@ -655,7 +615,6 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
         notebook is named, with its cell and error), when ``jobs`` or ``timeout`` is not
         positive, or when ``source`` holds no notebooks.
     """
-    import nbformat
     t_start = time.perf_counter()
     if int(jobs) < 1:
         raise SiteError(f"jobs {jobs}: execute at least one notebook at a time")
@@ -708,41 +667,18 @@ def build_site(out, source=None, fast=False, jobs=1, timeout=600, allow_errors=F
             seconds[p.href] = s
             say(f"{names[p.href]}: {s:.1f} s")
     else:
-        import multiprocessing
-        from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+        from .site_jobs import execute_side_by_side
 
-        from .sim.interrupts import Interrupts
-        ctx = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx,
-                                   initializer=_quiet_worker)
-        # Ctrl-C and SIGTERM are held while the pool's machinery runs (an interrupt inside
-        # it can leave a lock taken, and the shutdown waiting on it for ever): the loop
-        # sees the signal, stops the workers, and the signal is delivered after
-        with Interrupts() as irq:
-            try:
-                with irq.held():
-                    futures = {pool.submit(_execute_job, *a): p for p, a in zip(run, args)}
-                    pending = set(futures)
-                    while pending and not irq.seen:
-                        done, pending = wait(pending, timeout=0.25, return_when=FIRST_COMPLETED)
-                        for fut in done:
-                            p = futures[fut]
-                            try:
-                                text, s = fut.result()
-                            except Exception as exc:   # noqa: BLE001 (a worker that died, too)
-                                failures.append(str(exc) if isinstance(exc, SiteError) else
-                                                f"{names[p.href]}: {type(exc).__name__}: {exc}")
-                                say(f"FAILED {names[p.href]}")
-                                continue
-                            write_page(p, nbformat.reads(text, as_version=4))
-                            seconds[p.href] = s
-                            say(f"{names[p.href]}: {s:.1f} s")
-                    if irq.seen:
-                        _stop_workers(pool)
-            except BaseException:       # the signal, delivered: the pages written are kept
-                _stop_workers(pool)
-                raise
-            pool.shutdown()
+        def done(p, nb, s):
+            write_page(p, nb)
+            seconds[p.href] = s
+            say(f"{names[p.href]}: {s:.1f} s")
+
+        def failed(p, message):
+            failures.append(message)
+            say(f"FAILED {names[p.href]}")
+        execute_side_by_side(execute_notebook, run, args, int(jobs), done, failed,
+                             name=lambda p: names[p.href])
     if failures:
         order = {names[p.href]: k for k, p in enumerate(pages)}
         failures.sort(key=lambda m: order.get(m.split(":", 1)[0], 0))
